@@ -1,0 +1,288 @@
+//! Small dense linear algebra on fixed-size arrays: LU factorisation with
+//! partial pivoting for real and complex `N x N` matrices.
+//!
+//! Everything lives on the stack; nothing allocates.
+
+/// A complex number `re + i*im` (only the operations the solver needs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct C64 {
+    /// Real part.
+    pub re: f64,
+    /// Imaginary part.
+    pub im: f64,
+}
+
+impl C64 {
+    /// Builds `re + i*im`.
+    #[inline]
+    pub const fn new(re: f64, im: f64) -> Self {
+        Self { re, im }
+    }
+    /// Product `self * o`.
+    #[inline]
+    pub fn mul(self, o: Self) -> Self {
+        Self::new(
+            self.re * o.re - self.im * o.im,
+            self.re * o.im + self.im * o.re,
+        )
+    }
+    /// Difference `self - o`.
+    #[inline]
+    pub fn sub(self, o: Self) -> Self {
+        Self::new(self.re - o.re, self.im - o.im)
+    }
+    /// Quotient `self / o` (Smith's algorithm, avoids overflow of |o|^2).
+    #[inline]
+    pub fn div(self, o: Self) -> Self {
+        if o.re.abs() >= o.im.abs() {
+            let r = o.im / o.re;
+            let d = o.re + o.im * r;
+            Self::new((self.re + self.im * r) / d, (self.im - self.re * r) / d)
+        } else {
+            let r = o.re / o.im;
+            let d = o.re * r + o.im;
+            Self::new((self.re * r + self.im) / d, (self.im * r - self.re) / d)
+        }
+    }
+    /// The 1-norm `|re| + |im|`, used for pivoting (cheap and adequate).
+    #[inline]
+    pub fn abs1(self) -> f64 {
+        self.re.abs() + self.im.abs()
+    }
+}
+
+/// The factorisation hit an exactly zero or non-finite pivot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Singular;
+
+/// In-place LU factorisation `P A = L U` with partial (row) pivoting.
+///
+/// On return `a` holds `U` on and above the diagonal and the multipliers of
+/// `L` (unit diagonal) below it; `piv[k]` is the row swapped with row `k` at
+/// elimination step `k`.
+pub fn lu_real<const N: usize>(
+    a: &mut [[f64; N]; N],
+    piv: &mut [usize; N],
+) -> Result<(), Singular> {
+    for k in 0..N {
+        let mut p = k;
+        let mut best = a[k][k].abs();
+        for (i, row) in a.iter().enumerate().skip(k + 1) {
+            let v = row[k].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if best == 0.0 || !best.is_finite() {
+            return Err(Singular);
+        }
+        piv[k] = p;
+        if p != k {
+            a.swap(p, k);
+        }
+        let pivot = a[k][k];
+        let (top, bottom) = a.split_at_mut(k + 1);
+        let rowk = &top[k];
+        for row in bottom.iter_mut() {
+            let m = row[k] / pivot;
+            row[k] = m;
+            if m != 0.0 {
+                for j in k + 1..N {
+                    row[j] -= m * rowk[j];
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Solves `A x = b` in place with the factors from [`lu_real`].
+///
+/// All row interchanges are applied to `b` first, then forward substitution
+/// with `L`, then back substitution with `U`.
+pub fn solve_real<const N: usize>(lu: &[[f64; N]; N], piv: &[usize; N], b: &mut [f64; N]) {
+    for k in 0..N {
+        let p = piv[k];
+        if p != k {
+            b.swap(k, p);
+        }
+    }
+    for i in 1..N {
+        let mut s = b[i];
+        for j in 0..i {
+            s -= lu[i][j] * b[j];
+        }
+        b[i] = s;
+    }
+    for i in (0..N).rev() {
+        let mut s = b[i];
+        for j in i + 1..N {
+            s -= lu[i][j] * b[j];
+        }
+        b[i] = s / lu[i][i];
+    }
+}
+
+/// Complex version of [`lu_real`] (pivoting on the 1-norm of the entries).
+pub fn lu_complex<const N: usize>(
+    a: &mut [[C64; N]; N],
+    piv: &mut [usize; N],
+) -> Result<(), Singular> {
+    for k in 0..N {
+        let mut p = k;
+        let mut best = a[k][k].abs1();
+        for (i, row) in a.iter().enumerate().skip(k + 1) {
+            let v = row[k].abs1();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if best == 0.0 || !best.is_finite() {
+            return Err(Singular);
+        }
+        piv[k] = p;
+        if p != k {
+            a.swap(p, k);
+        }
+        let pivot = a[k][k];
+        let (top, bottom) = a.split_at_mut(k + 1);
+        let rowk = &top[k];
+        for row in bottom.iter_mut() {
+            let m = row[k].div(pivot);
+            row[k] = m;
+            if m.re != 0.0 || m.im != 0.0 {
+                for j in k + 1..N {
+                    row[j] = row[j].sub(m.mul(rowk[j]));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Solves the complex system with the factors from [`lu_complex`]; the
+/// right-hand side is given and returned as separate real and imaginary parts.
+pub fn solve_complex<const N: usize>(
+    lu: &[[C64; N]; N],
+    piv: &[usize; N],
+    re: &mut [f64; N],
+    im: &mut [f64; N],
+) {
+    for k in 0..N {
+        let p = piv[k];
+        if p != k {
+            re.swap(k, p);
+            im.swap(k, p);
+        }
+    }
+    for i in 1..N {
+        let mut s = C64::new(re[i], im[i]);
+        for j in 0..i {
+            s = s.sub(lu[i][j].mul(C64::new(re[j], im[j])));
+        }
+        re[i] = s.re;
+        im[i] = s.im;
+    }
+    for i in (0..N).rev() {
+        let mut s = C64::new(re[i], im[i]);
+        for j in i + 1..N {
+            s = s.sub(lu[i][j].mul(C64::new(re[j], im[j])));
+        }
+        let x = s.div(lu[i][i]);
+        re[i] = x.re;
+        im[i] = x.im;
+    }
+}
+
+/// Inverse of a 3 x 3 matrix by cofactors (used only for method constants).
+pub(crate) fn inv3(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let c = |i: usize, j: usize| {
+        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+        let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+        m[i1][j1] * m[i2][j2] - m[i1][j2] * m[i2][j1]
+    };
+    let det = m[0][0] * c(0, 0) + m[0][1] * c(0, 1) + m[0][2] * c(0, 2);
+    let mut r = [[0.0; 3]; 3];
+    for (i, row) in r.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            // inverse = adjugate / det, adjugate = transpose of cofactors
+            *v = c(j, i) / det;
+        }
+    }
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn real_lu_solves_with_pivoting() {
+        // needs a row swap at the first step (zero leading entry)
+        let a = [[0.0, 2.0, 1.0], [1.0, 1.0, 1.0], [4.0, -1.0, 3.0]];
+        let x = [1.0, -2.0, 0.5];
+        let mut b = [0.0; 3];
+        for i in 0..3 {
+            b[i] = (0..3).map(|j| a[i][j] * x[j]).sum();
+        }
+        let mut lu = a;
+        let mut piv = [0; 3];
+        lu_real(&mut lu, &mut piv).unwrap();
+        solve_real(&lu, &piv, &mut b);
+        for i in 0..3 {
+            assert!((b[i] - x[i]).abs() < 1e-14, "{b:?}");
+        }
+    }
+
+    #[test]
+    fn singular_is_reported() {
+        let mut a = [[1.0, 2.0], [2.0, 4.0]];
+        let mut piv = [0; 2];
+        assert_eq!(lu_real(&mut a, &mut piv), Err(Singular));
+        let mut n = [[f64::NAN, 0.0], [0.0, 1.0]];
+        assert_eq!(lu_real(&mut n, &mut piv), Err(Singular));
+    }
+
+    #[test]
+    fn complex_lu_solves() {
+        let a = [
+            [C64::new(0.0, 0.0), C64::new(1.0, 2.0), C64::new(3.0, 0.0)],
+            [C64::new(2.0, -1.0), C64::new(0.5, 0.0), C64::new(0.0, 1.0)],
+            [C64::new(1.0, 1.0), C64::new(-1.0, 0.0), C64::new(4.0, 4.0)],
+        ];
+        let x = [C64::new(1.0, -1.0), C64::new(0.0, 2.0), C64::new(-3.0, 0.25)];
+        let mut re = [0.0; 3];
+        let mut im = [0.0; 3];
+        for i in 0..3 {
+            let mut s = C64::default();
+            for j in 0..3 {
+                let p = a[i][j].mul(x[j]);
+                s = C64::new(s.re + p.re, s.im + p.im);
+            }
+            re[i] = s.re;
+            im[i] = s.im;
+        }
+        let mut lu = a;
+        let mut piv = [0; 3];
+        lu_complex(&mut lu, &mut piv).unwrap();
+        solve_complex(&lu, &piv, &mut re, &mut im);
+        for i in 0..3 {
+            assert!((re[i] - x[i].re).abs() < 1e-14 && (im[i] - x[i].im).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn inv3_is_inverse() {
+        let m = [[2.0, 1.0, 0.0], [1.0, 3.0, 1.0], [0.0, 1.0, 4.0]];
+        let r = inv3(&m);
+        for i in 0..3 {
+            for j in 0..3 {
+                let s: f64 = (0..3).map(|k| m[i][k] * r[k][j]).sum();
+                let e = if i == j { 1.0 } else { 0.0 };
+                assert!((s - e).abs() < 1e-14);
+            }
+        }
+    }
+}

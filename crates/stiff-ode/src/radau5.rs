@@ -1,0 +1,835 @@
+//! Radau IIA, 3 stages, order 5 (stiffly accurate, L-stable), in the style of
+//! Hairer & Wanner's RADAU5: simplified Newton on the transformed stage
+//! equations (one real and one complex `N x N` LU), embedded error estimate
+//! filtered by `(I - h gamma0 J)^{-1}`, Gustafsson step-size control,
+//! collocation dense output, Jacobian/LU/step-size reuse across calls.
+
+use crate::events::{EventCounter, EventTracker, quad_on_dense};
+use crate::integrator::Integrator;
+use crate::linalg::{C64, lu_complex, lu_real, solve_complex, solve_real};
+use crate::radau_coeffs::RadauCoeffs;
+use crate::system::{MAX_QUAD, OdeSystem};
+use crate::types::{Settings, SolverError, Stats, StepReport};
+use crate::warm::{WordReader, WordWriter};
+
+const MAGIC: u64 = 0x5241_4441_5535_0001; // "RADAU5", format 1
+/// Step-size decrease limit per step (`h_new >= h / FAC_DEC`).
+const FAC_DEC: f64 = 5.0;
+/// Step-size increase limit per step (`h_new <= FAC_INC * h`).
+const FAC_INC: f64 = 8.0;
+/// Safety factor of the step-size controller.
+const SAFETY: f64 = 0.9;
+/// The LU of step `h_lu` is reused for a step `h` if `|h/h_lu - 1|` is below
+/// this (the residual always uses the true `h`, so this only slows Newton by
+/// a contraction of about this size).
+const LU_REUSE_RATIO: f64 = 1e-3;
+/// Consecutive failed step attempts (Newton/singular) before giving up.
+const MAX_CONSECUTIVE_FAILURES: u32 = 12;
+
+/// State carried between steps and between `integrate` calls.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Warm<const N: usize> {
+    /// Step size proposed for the next step (`0` = unknown).
+    h: f64,
+    /// Jacobian `df/dy` (valid if `jac_valid`).
+    jac: [[f64; N]; N],
+    jac_valid: bool,
+    /// Recompute the Jacobian at the next step start.
+    need_jac: bool,
+    /// Step size the LU factors were computed with (`0` = no valid LU).
+    h_lu: f64,
+    /// Last accepted step size and error (Gustafsson controller history).
+    h_acc: f64,
+    err_acc: f64,
+    have_hist: bool,
+    /// Newton convergence-rate estimate carried between steps.
+    faccon: f64,
+    /// Last Newton contraction factor.
+    theta: f64,
+    /// Collocation polynomial of the last accepted step (Newton divided
+    /// differences on nodes 0, c1, c2, 1 of the unit interval), used to
+    /// extrapolate starting values for the next Newton iteration.
+    cont: [[f64; N]; 4],
+    cont_h: f64,
+    cont_t1: f64,
+    cont_y1: [f64; N],
+    cont_valid: bool,
+    /// No step accepted since reset/event (first-step heuristics apply).
+    first: bool,
+}
+
+impl<const N: usize> Warm<N> {
+    fn new() -> Self {
+        Self {
+            h: 0.0,
+            jac: [[0.0; N]; N],
+            jac_valid: false,
+            need_jac: false,
+            h_lu: 0.0,
+            h_acc: 0.0,
+            err_acc: 0.0,
+            have_hist: false,
+            faccon: 1.0,
+            theta: 0.0,
+            cont: [[0.0; N]; 4],
+            cont_h: 0.0,
+            cont_t1: 0.0,
+            cont_y1: [0.0; N],
+            cont_valid: false,
+            first: true,
+        }
+    }
+}
+
+/// LU factors of `gamma/h_lu I - J` and `(alpha + i beta)/h_lu I - J`; always
+/// consistent with `Warm::{jac, h_lu}` (recomputed deterministically).
+#[derive(Clone, Copy, Debug)]
+struct Factors<const N: usize> {
+    e1: [[f64; N]; N],
+    p1: [usize; N],
+    e2: [[C64; N]; N],
+    p2: [usize; N],
+}
+
+/// The Radau IIA(5) integrator. See the crate documentation for the method
+/// and the meaning of the settings.
+#[derive(Clone, Debug)]
+pub struct Radau5<const N: usize> {
+    settings: Settings,
+    k: RadauCoeffs,
+    stats: Stats,
+    warm: Warm<N>,
+    fac: Factors<N>,
+}
+
+/// Weighted RMS norm `sqrt(mean((v_i / w_i)^2))`.
+#[inline]
+fn wrms<const N: usize>(v: &[f64; N], w: &[f64; N]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..N {
+        let r = v[i] / w[i];
+        s += r * r;
+    }
+    (s / N as f64).sqrt()
+}
+
+#[inline]
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// Internal tolerance of the order-3 error estimate for a user `rtol`
+/// (Hairer & Wanner's proportionality `0.1 rtol^(2/3)`, so that the global
+/// error of the order-5 solution tracks `rtol`).
+pub(crate) fn internal_rtol(rtol: f64) -> f64 {
+    0.1 * rtol.powf(2.0 / 3.0)
+}
+
+/// Evaluates the Newton-form cubic `cont` at `theta` (unit-interval time).
+#[inline]
+fn eval_cont<const N: usize>(cont: &[[f64; N]; 4], c: &[f64; 3], theta: f64, out: &mut [f64; N]) {
+    let a = theta - c[0];
+    let b = theta - c[1];
+    for i in 0..N {
+        out[i] = cont[0][i] + theta * (cont[1][i] + a * (cont[2][i] + b * cont[3][i]));
+    }
+}
+
+/// Outcome of one step attempt.
+enum Attempt {
+    /// Converged; error norm and Newton iterations.
+    Done { err: f64, newt: u32 },
+    /// Newton failed or the matrix was singular; multiply h by this.
+    Failed { hfac: f64 },
+}
+
+impl<const N: usize> Radau5<N> {
+    /// Creates a solver with the given settings.
+    pub fn new(settings: Settings) -> Self {
+        Self {
+            settings,
+            k: RadauCoeffs::new(),
+            stats: Stats::default(),
+            warm: Warm::new(),
+            fac: Factors {
+                e1: [[0.0; N]; N],
+                p1: [0; N],
+                e2: [[C64::default(); N]; N],
+                p2: [0; N],
+            },
+        }
+    }
+
+    /// Step size that will be tried first at the next call (`0` = automatic).
+    pub fn next_step_size(&self) -> f64 {
+        self.warm.h
+    }
+
+    /// Decomposes both iteration matrices for step `h` from `warm.jac`.
+    fn decompose(&mut self, h: f64) -> bool {
+        let g = self.k.gamma / h;
+        let (ar, ai) = (self.k.alpha / h, self.k.beta / h);
+        let j = &self.warm.jac;
+        for r in 0..N {
+            for c in 0..N {
+                self.fac.e1[r][c] = -j[r][c];
+                self.fac.e2[r][c] = C64::new(-j[r][c], 0.0);
+            }
+            self.fac.e1[r][r] += g;
+            self.fac.e2[r][r] = C64::new(ar - j[r][r], ai);
+        }
+        self.stats.lu_decomps += 1;
+        let ok = lu_real(&mut self.fac.e1, &mut self.fac.p1).is_ok()
+            && lu_complex(&mut self.fac.e2, &mut self.fac.p2).is_ok();
+        self.warm.h_lu = if ok { h } else { 0.0 };
+        ok
+    }
+
+    /// Evaluates the Jacobian at `(t, y)` (analytic or scaled forward
+    /// differences using `f0 = f(t, y)`). Returns false if it is not finite.
+    fn compute_jac<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64; N],
+        f0: &[f64; N],
+        scale: &[f64; N],
+    ) -> bool {
+        self.stats.jac_evals += 1;
+        let mut jac = [[0.0; N]; N];
+        if !sys.jacobian(t, y, &mut jac) {
+            let sq = f64::EPSILON.sqrt();
+            let mut yp = *y;
+            let mut fp = [0.0; N];
+            for j in 0..N {
+                let yj = y[j];
+                let mut d = sq * scale[j].max(yj.abs());
+                // make the increment exactly representable
+                let tmp = yj + d;
+                d = tmp - yj;
+                if d == 0.0 {
+                    d = sq;
+                }
+                yp[j] = yj + d;
+                sys.rhs(t, &yp, &mut fp);
+                self.stats.rhs_evals += 1;
+                yp[j] = yj;
+                for i in 0..N {
+                    jac[i][j] = (fp[i] - f0[i]) / d;
+                }
+            }
+        }
+        self.warm.jac = jac;
+        self.warm.jac_valid = true;
+        self.warm.h_lu = 0.0;
+        jac.iter().all(|r| all_finite(r))
+    }
+
+    /// One Radau step attempt from `(t, y0)` with size `h`: Newton iteration
+    /// and error estimate. On success `z` holds the stage increments.
+    #[allow(clippy::too_many_arguments)]
+    fn attempt<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        h: f64,
+        y0: &[f64; N],
+        f0: &[f64; N],
+        scale: &[f64; N],
+        rtol: f64,
+        retry_estimate: bool,
+        z: &mut [[f64; N]; 3],
+    ) -> Attempt {
+        let k = self.k;
+        let maxit = self.settings.max_newton_iters.max(1);
+        // Newton weights
+        let mut sc = [0.0; N];
+        for i in 0..N {
+            sc[i] = rtol * (scale[i] + y0[i].abs());
+        }
+        let kappa = (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt()));
+
+        // starting values: extrapolated collocation polynomial or zero
+        let w_ = &self.warm;
+        if w_.cont_valid && w_.cont_t1 == t && w_.cont_y1 == *y0 && w_.cont_h > 0.0 {
+            let r = h / w_.cont_h;
+            let mut p = [0.0; N];
+            for s in 0..3 {
+                eval_cont(&w_.cont, &k.c, 1.0 + k.c[s] * r, &mut p);
+                for i in 0..N {
+                    z[s][i] = p[i] - y0[i];
+                }
+            }
+        } else {
+            *z = [[0.0; N]; 3];
+        }
+        let mut w = [[0.0; N]; 3];
+        for s in 0..3 {
+            for i in 0..N {
+                w[s][i] = k.ti[s][0] * z[0][i] + k.ti[s][1] * z[1][i] + k.ti[s][2] * z[2][i];
+            }
+        }
+
+        let mut faccon = self.warm.faccon.max(f64::EPSILON).powf(0.8);
+        let mut theta = self.warm.theta;
+        let mut thq_old = 1.0;
+        let mut dyn_old = 1.0;
+        let mut converged = false;
+        let mut newt = 0u32;
+        let mut fs = [[0.0; N]; 3];
+        let mut ys = [0.0; N];
+        while newt < maxit {
+            for s in 0..3 {
+                for i in 0..N {
+                    ys[i] = y0[i] + z[s][i];
+                }
+                sys.rhs(t + k.c[s] * h, &ys, &mut fs[s]);
+            }
+            self.stats.rhs_evals += 3;
+            self.stats.newton_iters += 1;
+            if !fs.iter().all(|f| all_finite(f)) {
+                return Attempt::Failed { hfac: 0.5 };
+            }
+            // residual in transformed coordinates: T^{-1} F - (Lambda/h) W
+            let mut r1 = [0.0; N];
+            let mut r2 = [0.0; N];
+            let mut r3 = [0.0; N];
+            for i in 0..N {
+                let tf = |s: usize| k.ti[s][0] * fs[0][i] + k.ti[s][1] * fs[1][i] + k.ti[s][2] * fs[2][i];
+                r1[i] = tf(0) - k.gamma / h * w[0][i];
+                r2[i] = tf(1) - (k.alpha * w[1][i] - k.beta * w[2][i]) / h;
+                r3[i] = tf(2) - (k.beta * w[1][i] + k.alpha * w[2][i]) / h;
+            }
+            solve_real(&self.fac.e1, &self.fac.p1, &mut r1);
+            solve_complex(&self.fac.e2, &self.fac.p2, &mut r2, &mut r3);
+            let mut ss = 0.0;
+            for i in 0..N {
+                let q = 1.0 / sc[i];
+                ss += (r1[i] * q).powi(2) + (r2[i] * q).powi(2) + (r3[i] * q).powi(2);
+            }
+            let dyno = (ss / (3 * N) as f64).sqrt();
+            if !dyno.is_finite() {
+                return Attempt::Failed { hfac: 0.5 };
+            }
+            if newt >= 1 {
+                let thq = dyno / dyn_old;
+                theta = if newt == 1 { thq } else { (thq * thq_old).sqrt() };
+                thq_old = thq;
+                if theta < 0.99 {
+                    faccon = theta / (1.0 - theta);
+                    let rem = (maxit - 1 - newt) as i32;
+                    let dyth = faccon * dyno * theta.powi(rem) / kappa;
+                    if dyth >= 1.0 {
+                        let qnewt = dyth.clamp(1e-4, 20.0);
+                        let hfac = 0.8 * qnewt.powf(-1.0 / (4.0 + f64::from(rem)));
+                        return Attempt::Failed { hfac };
+                    }
+                } else {
+                    return Attempt::Failed { hfac: 0.5 };
+                }
+            }
+            dyn_old = dyno.max(f64::EPSILON);
+            for i in 0..N {
+                w[0][i] += r1[i];
+                w[1][i] += r2[i];
+                w[2][i] += r3[i];
+            }
+            for s in 0..3 {
+                for i in 0..N {
+                    z[s][i] = k.t[s][0] * w[0][i] + k.t[s][1] * w[1][i] + k.t[s][2] * w[2][i];
+                }
+            }
+            newt += 1;
+            if faccon * dyno <= kappa {
+                converged = true;
+                break;
+            }
+        }
+        if !converged {
+            return Attempt::Failed { hfac: 0.5 };
+        }
+        self.warm.faccon = faccon;
+        self.warm.theta = if newt == 1 { 0.0 } else { theta };
+
+        // error estimate: (gamma/h_lu - J)^{-1} (f0 + gamma/h sum e_j z_j)
+        let mut ew = [0.0; N];
+        for i in 0..N {
+            ew[i] = rtol * (scale[i] + y0[i].abs().max((y0[i] + z[2][i]).abs()));
+        }
+        let gh = k.gamma / h;
+        let mut ez = [0.0; N];
+        for i in 0..N {
+            ez[i] = gh * (k.e[0] * z[0][i] + k.e[1] * z[1][i] + k.e[2] * z[2][i]);
+        }
+        let mut err_v = [0.0; N];
+        for i in 0..N {
+            err_v[i] = f0[i] + ez[i];
+        }
+        solve_real(&self.fac.e1, &self.fac.p1, &mut err_v);
+        let mut err = wrms(&err_v, &ew);
+        if err >= 1.0 && retry_estimate {
+            // second estimate through one more rhs at y0 + err (damps the
+            // stiff components that the first one leaves too large)
+            let mut yp = [0.0; N];
+            for i in 0..N {
+                yp[i] = y0[i] + err_v[i];
+            }
+            let mut fp = [0.0; N];
+            sys.rhs(t, &yp, &mut fp);
+            self.stats.rhs_evals += 1;
+            if all_finite(&fp) {
+                for i in 0..N {
+                    err_v[i] = fp[i] + ez[i];
+                }
+                solve_real(&self.fac.e1, &self.fac.p1, &mut err_v);
+                err = wrms(&err_v, &ew);
+            } else {
+                err = f64::INFINITY;
+            }
+        }
+        if err.is_nan() {
+            err = f64::INFINITY;
+        }
+        Attempt::Done { err, newt }
+    }
+
+    fn run<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        y: &mut [f64; N],
+        quad: &mut [f64; MAX_QUAD],
+        t_end: f64,
+        rep: &mut StepReport,
+    ) -> Result<(), SolverError> {
+        let st = self.settings;
+        let k = self.k;
+        let rtol = internal_rtol(st.rtol);
+        let nq = sys.n_quadratures().min(MAX_QUAD);
+        let scale = sys.scale();
+        if !scale.iter().all(|s| s.is_finite() && *s > 0.0) {
+            return Err(SolverError::InvalidInput("scale() must be finite and > 0"));
+        }
+        let mut t = t0;
+        let mut f0 = [0.0; N];
+        sys.rhs(t, y, &mut f0);
+        self.stats.rhs_evals += 1;
+        if !all_finite(&f0) {
+            return Err(SolverError::NonFinite { t });
+        }
+
+        // quiescent fast path
+        if st.quiescent_threshold >= 0.0 && sys.time_invariant() {
+            let dt = t_end - t0;
+            let mut v = [0.0; N];
+            let mut w = [0.0; N];
+            for i in 0..N {
+                v[i] = dt * f0[i];
+                w[i] = st.rtol * (scale[i] + y[i].abs());
+            }
+            if wrms(&v, &w) <= st.quiescent_threshold {
+                if nq > 0 {
+                    let mut dq = [0.0; MAX_QUAD];
+                    sys.quadrature(t0, y, &mut dq[..nq]);
+                    for j in 0..nq {
+                        quad[j] += dt * dq[j];
+                    }
+                }
+                self.warm.cont_valid = false;
+                self.stats.quiescent += 1;
+                rep.quiescent = true;
+                rep.t = t_end;
+                return Ok(());
+            }
+        }
+
+        let mut events = EventTracker::default();
+        events.init(sys, t, y);
+        let mut counter = EventCounter::default();
+        let mut steps = 0u64;
+        let mut failures = 0u32;
+        let mut last_rejected = false;
+        let mut z = [[0.0; N]; 3];
+        let mut jac_fresh = false;
+
+        if self.warm.h <= 0.0 || !self.warm.h.is_finite() {
+            self.warm.h = self.initial_h(y, &f0, &scale, rtol, t_end - t0);
+        }
+        while t < t_end {
+            let h_floor = st.h_min.max(16.0 * f64::EPSILON * t.abs());
+            let mut h = self.warm.h.min(st.h_max);
+            let h_unclipped = h;
+            let mut last = false;
+            if t + 1.0001 * h >= t_end {
+                h = t_end - t;
+                last = true;
+            }
+            if h < h_floor && !last {
+                return Err(SolverError::StepTooSmall { t, h });
+            }
+            steps += 1;
+            self.stats.steps += 1;
+            rep.steps += 1;
+            if steps > st.max_steps {
+                return Err(SolverError::TooManySteps { t });
+            }
+            if !self.warm.jac_valid || (self.warm.need_jac && !jac_fresh) {
+                if !self.compute_jac(sys, t, y, &f0, &scale) {
+                    return Err(SolverError::NonFinite { t });
+                }
+                self.warm.need_jac = false;
+                jac_fresh = true;
+            }
+            let lu_ok = self.warm.h_lu > 0.0 && (h / self.warm.h_lu - 1.0).abs() <= LU_REUSE_RATIO;
+            let outcome = if lu_ok || self.decompose(h) {
+                let retry = self.warm.first || last_rejected;
+                self.attempt(sys, t, h, y, &f0, &scale, rtol, retry, &mut z)
+            } else {
+                Attempt::Failed { hfac: 0.5 }
+            };
+            match outcome {
+                Attempt::Failed { hfac } => {
+                    self.stats.rejected += 1;
+                    failures += 1;
+                    if failures > MAX_CONSECUTIVE_FAILURES {
+                        return Err(SolverError::NewtonFailure { t, h });
+                    }
+                    if !jac_fresh {
+                        self.warm.need_jac = true;
+                    }
+                    self.warm.h = h * hfac;
+                    self.warm.have_hist = false;
+                    last_rejected = true;
+                }
+                Attempt::Done { err, newt } => {
+                    let fac = SAFETY.min(SAFETY * f64::from(2 * st.max_newton_iters + 1) / f64::from(2 * st.max_newton_iters + newt));
+                    let ratio = err.powf(0.25) / fac; // h / h_new
+                    let mut quot = ratio.clamp(1.0 / FAC_INC, FAC_DEC);
+                    if err < 1.0 {
+                        failures = 0;
+                        self.stats.accepted += 1;
+                        if self.warm.have_hist {
+                            let fgus = (self.warm.h_acc / h) * (err * err / self.warm.err_acc).powf(0.25) / SAFETY;
+                            quot = quot.max(fgus.clamp(1.0 / FAC_INC, FAC_DEC));
+                        }
+                        self.warm.h_acc = h;
+                        self.warm.err_acc = err.max(1e-2);
+                        self.warm.have_hist = true;
+                        let mut h_new = (h / quot).min(st.h_max);
+                        if last && h < h_unclipped {
+                            // the step was cut to hit t_end: carry the larger
+                            // size the controller allows, not the cut one
+                            h_new = h_new.max(h_unclipped.min(h / ratio.max(1.0 / FAC_INC)));
+                        } else if self.warm.h_lu == h && (1.0..=1.2).contains(&(h_new / h)) {
+                            h_new = h; // keep the LU
+                        }
+                        let t_new = if last { t_end } else { t + h };
+                        self.set_cont(y, &z);
+                        let q_start = *quad;
+                        if nq > 0 {
+                            self.quad_step(sys, t, h, y, &z, quad, nq);
+                        }
+                        let mut y1 = [0.0; N];
+                        for i in 0..N {
+                            y1[i] = y[i] + z[2][i];
+                        }
+                        let cont = self.warm.cont;
+                        let c = k.c;
+                        let t_start = t;
+                        let dense = |tt: f64, out: &mut [f64; N]| {
+                            eval_cont(&cont, &c, (tt - t_start) / h, out)
+                        };
+                        let loc = events.check(sys, t, t_new, &y1, dense, st.event_time_rtol);
+                        self.warm.h = h_new;
+                        self.warm.first = false;
+                        last_rejected = false;
+                        jac_fresh = false;
+                        if self.warm.theta > st.jac_reuse_theta {
+                            self.warm.need_jac = true;
+                        }
+                        if let Some(loc) = loc {
+                            // truncate the step at the event
+                            *quad = q_start;
+                            quad_on_dense(sys, nq, t, loc.t - t, dense, quad);
+                            let stop = counter.handle(sys, &loc, y, &st)?;
+                            self.stats.events += u64::from(loc.fired.count_ones());
+                            t = loc.t;
+                            rep.events = counter.total;
+                            self.fresh_start(h.min(h_new));
+                            events.init(sys, t, y);
+                            if let Some(j) = stop {
+                                rep.stopped_by_event = Some(j);
+                                rep.t = t;
+                                return Ok(());
+                            }
+                        } else {
+                            *y = y1;
+                            t = t_new;
+                            self.warm.cont_t1 = t;
+                            self.warm.cont_y1 = *y;
+                            self.warm.cont_valid = true;
+                        }
+                        if t < t_end {
+                            sys.rhs(t, y, &mut f0);
+                            self.stats.rhs_evals += 1;
+                            if !all_finite(&f0) {
+                                return Err(SolverError::NonFinite { t });
+                            }
+                        }
+                    } else {
+                        self.stats.rejected += 1;
+                        self.warm.h = if self.warm.first { 0.1 * h } else { h / quot };
+                        self.warm.have_hist = false;
+                        last_rejected = true;
+                    }
+                }
+            }
+        }
+        if nq > 0 && !all_finite(&quad[..nq]) {
+            return Err(SolverError::NonFinite { t });
+        }
+        rep.t = t_end;
+        Ok(())
+    }
+
+    /// Stores the collocation polynomial of the step `y0 -> y0 + z_3` as
+    /// Newton divided differences on the nodes `0, c1, c2, 1`.
+    fn set_cont(&mut self, y0: &[f64; N], z: &[[f64; N]; 3]) {
+        let c = self.k.c;
+        let cont = &mut self.warm.cont;
+        for i in 0..N {
+            let d01 = z[0][i] / c[0];
+            let d12 = (z[1][i] - z[0][i]) / (c[1] - c[0]);
+            let d23 = (z[2][i] - z[1][i]) / (1.0 - c[1]);
+            let d012 = (d12 - d01) / c[1];
+            let d123 = (d23 - d12) / (1.0 - c[0]);
+            cont[0][i] = y0[i];
+            cont[1][i] = d01;
+            cont[2][i] = d012;
+            cont[3][i] = d123 - d012;
+        }
+    }
+
+    /// Adds the quadrature increment of an accepted step with the Radau
+    /// weights `b` on the stage values.
+    #[allow(clippy::too_many_arguments)]
+    fn quad_step<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        h: f64,
+        y0: &[f64; N],
+        z: &[[f64; N]; 3],
+        quad: &mut [f64; MAX_QUAD],
+        nq: usize,
+    ) {
+        let b = self.k.a[2];
+        let mut acc = [0.0; MAX_QUAD];
+        let mut dq = [0.0; MAX_QUAD];
+        let mut ys = [0.0; N];
+        for s in 0..3 {
+            for i in 0..N {
+                ys[i] = y0[i] + z[s][i];
+            }
+            sys.quadrature(t + self.k.c[s] * h, &ys, &mut dq[..nq]);
+            for j in 0..nq {
+                acc[j] += b[s] * dq[j];
+            }
+        }
+        for j in 0..nq {
+            quad[j] += h * acc[j];
+        }
+    }
+
+    /// Forgets everything that depends on the rhs (after an event) but keeps
+    /// the step size `h`.
+    fn fresh_start(&mut self, h: f64) {
+        let w = &mut self.warm;
+        w.h = h;
+        w.jac_valid = false;
+        w.need_jac = false;
+        w.h_lu = 0.0;
+        w.have_hist = false;
+        w.faccon = 1.0;
+        w.theta = 0.0;
+        w.cont_valid = false;
+        w.first = true;
+    }
+
+    /// Initial step size: 1% of the time scale `|y| / |f|` in the error
+    /// weights, limited by `h_max` and the interval.
+    fn initial_h(&self, y: &[f64; N], f0: &[f64; N], scale: &[f64; N], rtol: f64, dt: f64) -> f64 {
+        if self.settings.h_init > 0.0 {
+            return self.settings.h_init.min(self.settings.h_max);
+        }
+        let mut w = [0.0; N];
+        for i in 0..N {
+            w[i] = rtol * (scale[i] + y[i].abs());
+        }
+        let d1 = wrms(f0, &w) * rtol; // ~ relative rate of change, 1/time
+        let mut h = if d1 > 0.0 { 0.01 / d1 } else { dt };
+        h = h.min(dt).min(self.settings.h_max);
+        if !(h > 0.0) { dt } else { h }
+    }
+}
+
+impl<const N: usize> Integrator<N> for Radau5<N> {
+    fn integrate<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        y: &mut [f64; N],
+        quad: &mut [f64; MAX_QUAD],
+        t_end: f64,
+    ) -> Result<StepReport, SolverError> {
+        check_args(t0, y, t_end, &self.settings)?;
+        let mut rep = StepReport {
+            t: t0,
+            stopped_by_event: None,
+            events: 0,
+            steps: 0,
+            rhs_evals: 0,
+            quiescent: false,
+        };
+        if t_end == t0 {
+            return Ok(rep);
+        }
+        let saved_warm = self.warm;
+        let saved_fac = self.fac;
+        let rhs0 = self.stats.rhs_evals;
+        let mut yc = *y;
+        let mut qc = *quad;
+        let res = self.run(sys, t0, &mut yc, &mut qc, t_end, &mut rep);
+        rep.rhs_evals = self.stats.rhs_evals - rhs0;
+        match res {
+            Ok(()) => {
+                *y = yc;
+                *quad = qc;
+                Ok(rep)
+            }
+            Err(e) => {
+                self.warm = saved_warm;
+                self.fac = saved_fac;
+                Err(e)
+            }
+        }
+    }
+
+    fn reset(&mut self) {
+        self.warm = Warm::new();
+    }
+
+    fn stats(&self) -> &Stats {
+        &self.stats
+    }
+
+    fn reset_stats(&mut self) {
+        self.stats = Stats::default();
+    }
+
+    fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    fn settings_mut(&mut self) -> &mut Settings {
+        &mut self.settings
+    }
+
+    fn save_warm(&self, out: &mut Vec<u64>) {
+        let w = &self.warm;
+        let mut o = WordWriter(out);
+        o.u(MAGIC);
+        o.u(N as u64);
+        o.f(w.h);
+        for r in &w.jac {
+            o.fs(r);
+        }
+        o.b(w.jac_valid);
+        o.b(w.need_jac);
+        o.f(w.h_lu);
+        o.f(w.h_acc);
+        o.f(w.err_acc);
+        o.b(w.have_hist);
+        o.f(w.faccon);
+        o.f(w.theta);
+        for r in &w.cont {
+            o.fs(r);
+        }
+        o.f(w.cont_h);
+        o.f(w.cont_t1);
+        o.fs(&w.cont_y1);
+        o.b(w.cont_valid);
+        o.b(w.first);
+    }
+
+    fn restore_warm(&mut self, words: &[u64]) -> Result<(), SolverError> {
+        let mut r = WordReader::new(words);
+        if r.u()? != MAGIC {
+            return Err(SolverError::BadWarmState("not a Radau5 warm state"));
+        }
+        if r.u()? != N as u64 {
+            return Err(SolverError::BadWarmState("state dimension differs"));
+        }
+        let mut w = Warm::new();
+        w.h = r.f()?;
+        for row in w.jac.iter_mut() {
+            r.fs(row)?;
+        }
+        w.jac_valid = r.b()?;
+        w.need_jac = r.b()?;
+        w.h_lu = r.f()?;
+        w.h_acc = r.f()?;
+        w.err_acc = r.f()?;
+        w.have_hist = r.b()?;
+        w.faccon = r.f()?;
+        w.theta = r.f()?;
+        for row in w.cont.iter_mut() {
+            r.fs(row)?;
+        }
+        w.cont_h = r.f()?;
+        w.cont_t1 = r.f()?;
+        r.fs(&mut w.cont_y1)?;
+        w.cont_valid = r.b()?;
+        w.first = r.b()?;
+        r.finish()?;
+        let saved = (self.warm, self.fac, self.stats);
+        self.warm = w;
+        if w.h_lu > 0.0 {
+            if !w.jac_valid {
+                self.warm = saved.0;
+                return Err(SolverError::BadWarmState("LU without Jacobian"));
+            }
+            // LU factors are a deterministic function of (J, h_lu)
+            if !self.decompose(w.h_lu) {
+                (self.warm, self.fac, self.stats) = saved;
+                return Err(SolverError::BadWarmState("singular iteration matrix"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Validates the common `integrate` arguments.
+pub(crate) fn check_args<const N: usize>(
+    t0: f64,
+    y: &[f64; N],
+    t_end: f64,
+    st: &Settings,
+) -> Result<(), SolverError> {
+    if !t0.is_finite() || !t_end.is_finite() {
+        return Err(SolverError::InvalidInput("t0 and t_end must be finite"));
+    }
+    if t_end < t0 {
+        return Err(SolverError::InvalidInput("t_end < t0"));
+    }
+    if !all_finite(y) {
+        return Err(SolverError::InvalidInput("y is not finite"));
+    }
+    if !(st.rtol > 0.0 && st.rtol < 1.0) {
+        return Err(SolverError::InvalidInput("rtol must be in (0, 1)"));
+    }
+    if !(st.h_max > 0.0) {
+        return Err(SolverError::InvalidInput("h_max must be > 0"));
+    }
+    Ok(())
+}

@@ -1,0 +1,206 @@
+//! Constants of the 3-stage Radau IIA method (order 5), derived at start-up
+//! from the Butcher tableau rather than typed in as opaque decimals.
+//!
+//! * `A^{-1} = T diag(gamma, [[alpha, -beta], [beta, alpha]]) T^{-1}` splits
+//!   the `3N x 3N` Newton system into one real system with
+//!   `gamma/h I - J` and one complex system with `(alpha + i beta)/h I - J`.
+//! * The embedded order-3 formula `y0 + h (gamma0 f(t0, y0) + sum bh_i f(Y_i))`
+//!   with `gamma0 = 1/gamma` gives the error estimate
+//!   `(I - h gamma0 J)^{-1} (h gamma0 f0 + sum e_i z_i)`, `e = A^{-T}(bh - b)`.
+
+use crate::linalg::inv3;
+
+/// Derived constants of Radau IIA(5).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RadauCoeffs {
+    /// Nodes `c = ((4 - sqrt6)/10, (4 + sqrt6)/10, 1)`.
+    pub c: [f64; 3],
+    /// Real eigenvalue of `A^{-1}`.
+    pub gamma: f64,
+    /// Real part of the complex eigenvalue pair of `A^{-1}`.
+    pub alpha: f64,
+    /// Imaginary part (positive) of the complex eigenvalue pair of `A^{-1}`.
+    pub beta: f64,
+    /// Transformation `T` (columns: real eigenvector, Re v, -Im v).
+    pub t: [[f64; 3]; 3],
+    /// `T^{-1}`.
+    pub ti: [[f64; 3]; 3],
+    /// Error-estimate weights `e_i` on the stage increments `z_i`.
+    pub e: [f64; 3],
+    /// The Butcher matrix `A` (its last row is the weight vector `b`).
+    pub a: [[f64; 3]; 3],
+}
+
+#[derive(Clone, Copy)]
+struct Cx(f64, f64);
+impl Cx {
+    fn mul(self, o: Cx) -> Cx {
+        Cx(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
+    }
+    fn sub(self, o: Cx) -> Cx {
+        Cx(self.0 - o.0, self.1 - o.1)
+    }
+}
+
+/// Null vector of a rank-2 3x3 (complex) matrix: cross product of the two
+/// rows that give the largest result.
+fn null_vector(m: [[Cx; 3]; 3]) -> [Cx; 3] {
+    let cross = |r: [Cx; 3], s: [Cx; 3]| {
+        [
+            r[1].mul(s[2]).sub(r[2].mul(s[1])),
+            r[2].mul(s[0]).sub(r[0].mul(s[2])),
+            r[0].mul(s[1]).sub(r[1].mul(s[0])),
+        ]
+    };
+    let size = |v: &[Cx; 3]| v.iter().map(|z| z.0 * z.0 + z.1 * z.1).sum::<f64>();
+    let cands = [cross(m[0], m[1]), cross(m[0], m[2]), cross(m[1], m[2])];
+    let mut best = cands[0];
+    for c in &cands[1..] {
+        if size(c) > size(&best) {
+            best = *c;
+        }
+    }
+    best
+}
+
+impl RadauCoeffs {
+    /// Computes all constants (a few hundred flops; done once per solver).
+    pub fn new() -> Self {
+        let s6 = 6f64.sqrt();
+        let c = [(4.0 - s6) / 10.0, (4.0 + s6) / 10.0, 1.0];
+        let a = [
+            [
+                (88.0 - 7.0 * s6) / 360.0,
+                (296.0 - 169.0 * s6) / 1800.0,
+                (-2.0 + 3.0 * s6) / 225.0,
+            ],
+            [
+                (296.0 + 169.0 * s6) / 1800.0,
+                (88.0 + 7.0 * s6) / 360.0,
+                (-2.0 - 3.0 * s6) / 225.0,
+            ],
+            [(16.0 - s6) / 36.0, (16.0 + s6) / 36.0, 1.0 / 9.0],
+        ];
+        let m = inv3(&a);
+        // characteristic polynomial  l^3 - p2 l^2 + p1 l - p0
+        let p2 = m[0][0] + m[1][1] + m[2][2];
+        let p1 = m[0][0] * m[1][1] - m[0][1] * m[1][0] + m[0][0] * m[2][2] - m[0][2] * m[2][0]
+            + m[1][1] * m[2][2]
+            - m[1][2] * m[2][1];
+        let p0 = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+        // the real root, by Newton from above (the cubic is increasing there)
+        let mut g = p2;
+        for _ in 0..100 {
+            let f = ((g - p2) * g + p1) * g - p0;
+            let df = (3.0 * g - 2.0 * p2) * g + p1;
+            let step = f / df;
+            g -= step;
+            if step.abs() <= 1e-16 * g.abs() {
+                break;
+            }
+        }
+        let gamma = g;
+        // deflate: l^2 + (gamma - p2) l + p0/gamma
+        let pb = gamma - p2;
+        let qb = p0 / gamma;
+        let alpha = -0.5 * pb;
+        let beta = (qb - alpha * alpha).sqrt();
+
+        let shifted = |lr: f64, li: f64| {
+            let mut s = [[Cx(0.0, 0.0); 3]; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    s[i][j] = Cx(m[i][j], 0.0);
+                }
+                s[i][i] = Cx(m[i][i] - lr, -li);
+            }
+            s
+        };
+        let v1 = null_vector(shifted(gamma, 0.0));
+        let v = null_vector(shifted(alpha, beta));
+        let mut t = [[0.0; 3]; 3];
+        for i in 0..3 {
+            t[i][0] = v1[i].0;
+            t[i][1] = v[i].0;
+            t[i][2] = -v[i].1;
+        }
+        // normalise columns to unit max-norm (conditioning only)
+        for j in 0..3 {
+            let s = (0..3).map(|i| t[i][j].abs()).fold(0.0, f64::max);
+            for row in t.iter_mut() {
+                row[j] /= s;
+            }
+        }
+        let ti = inv3(&t);
+
+        // embedded order-3 weights bh with bh0 = 1/gamma on nodes (0, c1, c2, c3)
+        let g0 = 1.0 / gamma;
+        let vand = [
+            [1.0, 1.0, 1.0],
+            [c[0], c[1], c[2]],
+            [c[0] * c[0], c[1] * c[1], c[2] * c[2]],
+        ];
+        let vi = inv3(&vand);
+        let rhs = [1.0 - g0, 0.5, 1.0 / 3.0];
+        let mut bh = [0.0; 3];
+        for i in 0..3 {
+            bh[i] = (0..3).map(|k| vi[i][k] * rhs[k]).sum();
+        }
+        let b = a[2];
+        let mut e = [0.0; 3];
+        for j in 0..3 {
+            e[j] = (0..3).map(|i| m[i][j] * (bh[i] - b[i])).sum();
+        }
+        Self {
+            c,
+            gamma,
+            alpha,
+            beta,
+            t,
+            ti,
+            e,
+            a,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eigen_decomposition_holds() {
+        let k = RadauCoeffs::new();
+        let m = inv3(&k.a);
+        let lam = [
+            [k.gamma, 0.0, 0.0],
+            [0.0, k.alpha, -k.beta],
+            [0.0, k.beta, k.alpha],
+        ];
+        for i in 0..3 {
+            for j in 0..3 {
+                let lhs: f64 = (0..3).map(|l| m[i][l] * k.t[l][j]).sum();
+                let rhs: f64 = (0..3).map(|l| k.t[i][l] * lam[l][j]).sum();
+                assert!((lhs - rhs).abs() < 1e-12, "{i} {j} {lhs} {rhs}");
+            }
+        }
+        // published values of the eigenvalues of A^{-1}
+        assert!((k.gamma - 3.637_834_252_744_496).abs() < 1e-12);
+        assert!((k.alpha - 2.681_082_873_627_752).abs() < 1e-12);
+        assert!((k.beta - 3.050_430_199_247_411).abs() < 1e-12);
+    }
+
+    #[test]
+    fn error_weights_match_literature() {
+        // Hairer & Wanner: e_i = gamma0 * d_i with
+        // d = (-(13 + 7 sqrt6)/3, (-13 + 7 sqrt6)/3, -1/3)
+        let k = RadauCoeffs::new();
+        let s6 = 6f64.sqrt();
+        let d = [-(13.0 + 7.0 * s6) / 3.0, (-13.0 + 7.0 * s6) / 3.0, -1.0 / 3.0];
+        for i in 0..3 {
+            assert!((k.e[i] * k.gamma - d[i]).abs() < 1e-11, "{i}: {}", k.e[i] * k.gamma);
+        }
+    }
+}

@@ -1,0 +1,291 @@
+//! Fixed-step classical Runge-Kutta (order 4), the reference method of the
+//! paper, with events located on the cubic Hermite interpolant and
+//! quadratures integrated with the RK4 stage weights.
+
+use crate::events::{EventCounter, EventTracker, quad_on_dense};
+use crate::integrator::Integrator;
+use crate::radau5::check_args;
+use crate::system::{MAX_QUAD, OdeSystem};
+use crate::types::{Settings, SolverError, Stats, StepReport};
+use crate::warm::{WordReader, WordWriter};
+
+const MAGIC: u64 = 0x524B_3400_0000_0001; // "RK4", format 1
+
+/// Fixed-step RK4 with step `h` (the last step of a call is shortened to hit
+/// `t_end` exactly). Uses `Settings::{max_steps, quiescent_threshold, rtol
+/// (for the quiescent test only), max_events_*, event_time_rtol}`.
+#[derive(Clone, Debug)]
+pub struct Rk4<const N: usize> {
+    h: f64,
+    settings: Settings,
+    stats: Stats,
+}
+
+#[inline]
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// Cubic Hermite interpolant on `[t0, t0 + h]` from end values and slopes.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn hermite<const N: usize>(
+    t0: f64,
+    h: f64,
+    y0: &[f64; N],
+    f0: &[f64; N],
+    y1: &[f64; N],
+    f1: &[f64; N],
+    t: f64,
+    out: &mut [f64; N],
+) {
+    let s = (t - t0) / h;
+    let s2 = s * s;
+    let s3 = s2 * s;
+    let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+    let h10 = s3 - 2.0 * s2 + s;
+    let h01 = -2.0 * s3 + 3.0 * s2;
+    let h11 = s3 - s2;
+    for i in 0..N {
+        out[i] = h00 * y0[i] + h * (h10 * f0[i] + h11 * f1[i]) + h01 * y1[i];
+    }
+}
+
+impl<const N: usize> Rk4<N> {
+    /// Creates an RK4 integrator with fixed step `h` (> 0).
+    pub fn new(h: f64, settings: Settings) -> Self {
+        Self {
+            h,
+            settings,
+            stats: Stats::default(),
+        }
+    }
+
+    /// The fixed step size.
+    pub fn step_size(&self) -> f64 {
+        self.h
+    }
+
+    /// Changes the fixed step size.
+    pub fn set_step_size(&mut self, h: f64) {
+        self.h = h;
+    }
+
+    fn run<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        y: &mut [f64; N],
+        quad: &mut [f64; MAX_QUAD],
+        t_end: f64,
+        rep: &mut StepReport,
+    ) -> Result<(), SolverError> {
+        let st = self.settings;
+        let nq = sys.n_quadratures().min(MAX_QUAD);
+        let mut t = t0;
+        let mut f0 = [0.0; N];
+        sys.rhs(t, y, &mut f0);
+        self.stats.rhs_evals += 1;
+        if !all_finite(&f0) {
+            return Err(SolverError::NonFinite { t });
+        }
+        if st.quiescent_threshold >= 0.0 && sys.time_invariant() {
+            let scale = sys.scale();
+            let dt = t_end - t0;
+            let mut s = 0.0;
+            for i in 0..N {
+                let r = dt * f0[i] / (st.rtol * (scale[i] + y[i].abs()));
+                s += r * r;
+            }
+            if (s / N as f64).sqrt() <= st.quiescent_threshold {
+                if nq > 0 {
+                    let mut dq = [0.0; MAX_QUAD];
+                    sys.quadrature(t0, y, &mut dq[..nq]);
+                    for j in 0..nq {
+                        quad[j] += dt * dq[j];
+                    }
+                }
+                self.stats.quiescent += 1;
+                rep.quiescent = true;
+                rep.t = t_end;
+                return Ok(());
+            }
+        }
+        let mut events = EventTracker::default();
+        events.init(sys, t, y);
+        let mut counter = EventCounter::default();
+        let mut steps = 0u64;
+        let (mut k2, mut k3, mut k4, mut f1) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+        let mut ys = [0.0; N];
+        let mut y1 = [0.0; N];
+        while t < t_end {
+            let mut h = self.h;
+            let last = t + h * (1.0 + 1e-9) >= t_end;
+            if last {
+                h = t_end - t;
+            }
+            steps += 1;
+            rep.steps += 1;
+            self.stats.steps += 1;
+            if steps > st.max_steps {
+                return Err(SolverError::TooManySteps { t });
+            }
+            let th = t + 0.5 * h;
+            let t_new = if last { t_end } else { t + h };
+            for i in 0..N {
+                ys[i] = y[i] + 0.5 * h * f0[i];
+            }
+            let mut q_acc = [0.0; MAX_QUAD];
+            let mut dq = [0.0; MAX_QUAD];
+            if nq > 0 {
+                sys.quadrature(t, y, &mut dq[..nq]);
+                for j in 0..nq {
+                    q_acc[j] += dq[j];
+                }
+                sys.quadrature(th, &ys, &mut dq[..nq]);
+                for j in 0..nq {
+                    q_acc[j] += 2.0 * dq[j];
+                }
+            }
+            sys.rhs(th, &ys, &mut k2);
+            for i in 0..N {
+                ys[i] = y[i] + 0.5 * h * k2[i];
+            }
+            if nq > 0 {
+                sys.quadrature(th, &ys, &mut dq[..nq]);
+                for j in 0..nq {
+                    q_acc[j] += 2.0 * dq[j];
+                }
+            }
+            sys.rhs(th, &ys, &mut k3);
+            for i in 0..N {
+                ys[i] = y[i] + h * k3[i];
+            }
+            if nq > 0 {
+                sys.quadrature(t_new, &ys, &mut dq[..nq]);
+                for j in 0..nq {
+                    q_acc[j] += dq[j];
+                }
+            }
+            sys.rhs(t_new, &ys, &mut k4);
+            for i in 0..N {
+                y1[i] = y[i] + h / 6.0 * (f0[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            }
+            sys.rhs(t_new, &y1, &mut f1);
+            self.stats.rhs_evals += 4;
+            if !all_finite(&y1) || !all_finite(&f1) {
+                return Err(SolverError::NonFinite { t });
+            }
+            self.stats.accepted += 1;
+            let (y0c, f0c, y1c, f1c) = (*y, f0, y1, f1);
+            let dense = |tt: f64, out: &mut [f64; N]| hermite(t, h, &y0c, &f0c, &y1c, &f1c, tt, out);
+            if let Some(loc) = events.check(sys, t, t_new, &y1, dense, st.event_time_rtol) {
+                quad_on_dense(sys, nq, t, loc.t - t, dense, quad);
+                let stop = counter.handle(sys, &loc, y, &st)?;
+                self.stats.events += u64::from(loc.fired.count_ones());
+                rep.events = counter.total;
+                t = loc.t;
+                events.init(sys, t, y);
+                if let Some(j) = stop {
+                    rep.stopped_by_event = Some(j);
+                    rep.t = t;
+                    return Ok(());
+                }
+                sys.rhs(t, y, &mut f0);
+                self.stats.rhs_evals += 1;
+                if !all_finite(&f0) {
+                    return Err(SolverError::NonFinite { t });
+                }
+            } else {
+                for j in 0..nq {
+                    quad[j] += h / 6.0 * q_acc[j];
+                }
+                *y = y1;
+                f0 = f1;
+                t = t_new;
+            }
+        }
+        if nq > 0 && !all_finite(&quad[..nq]) {
+            return Err(SolverError::NonFinite { t });
+        }
+        rep.t = t_end;
+        Ok(())
+    }
+}
+
+impl<const N: usize> Integrator<N> for Rk4<N> {
+    fn integrate<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        y: &mut [f64; N],
+        quad: &mut [f64; MAX_QUAD],
+        t_end: f64,
+    ) -> Result<StepReport, SolverError> {
+        check_args(t0, y, t_end, &self.settings)?;
+        if !(self.h > 0.0 && self.h.is_finite()) {
+            return Err(SolverError::InvalidInput("RK4 step size must be finite and > 0"));
+        }
+        let mut rep = StepReport {
+            t: t0,
+            stopped_by_event: None,
+            events: 0,
+            steps: 0,
+            rhs_evals: 0,
+            quiescent: false,
+        };
+        if t_end == t0 {
+            return Ok(rep);
+        }
+        let rhs0 = self.stats.rhs_evals;
+        let mut yc = *y;
+        let mut qc = *quad;
+        let res = self.run(sys, t0, &mut yc, &mut qc, t_end, &mut rep);
+        rep.rhs_evals = self.stats.rhs_evals - rhs0;
+        res.map(|()| {
+            *y = yc;
+            *quad = qc;
+            rep
+        })
+    }
+
+    fn reset(&mut self) {}
+
+    fn stats(&self) -> &Stats {
+        &self.stats
+    }
+
+    fn reset_stats(&mut self) {
+        self.stats = Stats::default();
+    }
+
+    fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    fn settings_mut(&mut self) -> &mut Settings {
+        &mut self.settings
+    }
+
+    /// RK4 has no warm state besides its step size, which is saved.
+    fn save_warm(&self, out: &mut Vec<u64>) {
+        let mut o = WordWriter(out);
+        o.u(MAGIC);
+        o.u(N as u64);
+        o.f(self.h);
+    }
+
+    fn restore_warm(&mut self, words: &[u64]) -> Result<(), SolverError> {
+        let mut r = WordReader::new(words);
+        if r.u()? != MAGIC {
+            return Err(SolverError::BadWarmState("not an RK4 warm state"));
+        }
+        if r.u()? != N as u64 {
+            return Err(SolverError::BadWarmState("state dimension differs"));
+        }
+        let h = r.f()?;
+        r.finish()?;
+        self.h = h;
+        Ok(())
+    }
+}

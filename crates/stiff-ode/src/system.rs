@@ -1,0 +1,87 @@
+//! The [`OdeSystem`] trait: what a model must provide to be integrated.
+
+/// Maximum number of event (zero-crossing) functions a system may expose.
+pub const MAX_EVENTS: usize = 8;
+/// Maximum number of quadrature components a system may expose.
+pub const MAX_QUAD: usize = 4;
+
+/// What the integrator should do after [`OdeSystem::handle_event`] returns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventAction {
+    /// Keep integrating towards `t_end` (with a fresh start of the method).
+    Continue,
+    /// Return from `integrate` now, at the event time, with `Ok`; the report
+    /// says which event stopped it.
+    Stop,
+}
+
+/// The system `dy/dt = f(t, y)` to integrate, with fixed-size state `[f64; N]`.
+///
+/// Discrete modes (end stops, stick/slip, ...) are the system's own business:
+/// the right-hand side must be smooth within a mode, and mode switches happen
+/// only inside [`handle_event`](OdeSystem::handle_event). Time `t` is in the
+/// model's time unit (seconds for the valve), `y` in the state's units.
+pub trait OdeSystem<const N: usize> {
+    /// Right-hand side: writes `f(t, y)` into `dydt` (units of `y` per unit of
+    /// time). Must not panic on odd inputs; a NaN/inf result is reported by the
+    /// solver as an error or handled by reducing the step.
+    fn rhs(&mut self, t: f64, y: &[f64; N], dydt: &mut [f64; N]);
+
+    /// Nominal magnitude of each state component (`> 0`, same unit as `y_i`).
+    ///
+    /// Error weights are `w_i = rtol_int * (scale_i + |y_i|)` where `rtol_int`
+    /// is the internal tolerance derived from [`Settings::rtol`](crate::Settings)
+    /// (see the crate docs), so `scale_i * rtol` acts as the absolute
+    /// tolerance. Finite-difference Jacobian increments are
+    /// `sqrt(eps) * max(scale_j, |y_j|)`.
+    fn scale(&self) -> [f64; N];
+
+    /// Optional analytic Jacobian `jac[i][j] = d f_i / d y_j` at `(t, y)`.
+    /// Return `false` (the default) to let the solver use finite differences.
+    fn jacobian(&mut self, _t: f64, _y: &[f64; N], _jac: &mut [[f64; N]; N]) -> bool {
+        false
+    }
+
+    /// Number of active event functions (`<= MAX_EVENTS`); may change after
+    /// [`handle_event`](OdeSystem::handle_event).
+    fn n_events(&self) -> usize {
+        0
+    }
+
+    /// Event functions `g_i(t, y)` for `i < n_events()`, written to `g[i]`
+    /// (`g.len() >= n_events()`). An event is a sign change of `g_i` along the
+    /// solution within a step. A `g_i` that is exactly `0` where a step starts
+    /// takes its sign from the first non-zero value after it (so a root is
+    /// never reported twice).
+    fn events(&mut self, _t: f64, _y: &[f64; N], _g: &mut [f64]) {}
+
+    /// Called at a located event time `t` (`y` is the state there, from the
+    /// dense output; the time is just past the root, within the root
+    /// tolerance). May change `y` (e.g. set `v = 0` at a stop) and the
+    /// system's mode. `which` is the index of the event function that changed
+    /// sign, as numbered before this event. If several functions change sign
+    /// at the same located time, this is called once for each, in increasing
+    /// index order, with `y` as left by the previous call.
+    fn handle_event(&mut self, _t: f64, _y: &mut [f64; N], _which: usize) -> EventAction {
+        EventAction::Continue
+    }
+
+    /// Number of quadrature components (`<= MAX_QUAD`): integrals
+    /// `q_k = int g_k(t, y) dt` that do not feed back into the rhs (e.g.
+    /// cumulative volumes, m^3 from flows in m^3/s). They are integrated with
+    /// the method's own weights (Radau: the stage values, order 5; RK4: the
+    /// stages, order 4) and are not error controlled.
+    fn n_quadratures(&self) -> usize {
+        0
+    }
+
+    /// Integrands `dq[k] = g_k(t, y)` for `k < n_quadratures()`.
+    fn quadrature(&mut self, _t: f64, _y: &[f64; N], _dq: &mut [f64]) {}
+
+    /// True if `rhs` and `events` do not depend on `t` over the interval being
+    /// integrated (inputs held constant). Enables the quiescent fast path: a
+    /// system at rest is stepped over a whole interval with one rhs call.
+    fn time_invariant(&self) -> bool {
+        false
+    }
+}
