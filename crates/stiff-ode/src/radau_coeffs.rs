@@ -126,12 +126,16 @@ impl RadauCoeffs {
             t[i][1] = v[i].0;
             t[i][2] = -v[i].1;
         }
-        // normalise columns to unit max-norm (conditioning only)
-        for j in 0..3 {
-            let s = (0..3).map(|i| t[i][j].abs()).fold(0.0, f64::max);
-            for row in t.iter_mut() {
-                row[j] /= s;
-            }
+        // normalise (conditioning only): column 0 alone, columns 1 and 2 by a
+        // common factor (they are the real and imaginary part of one vector)
+        let s0 = (0..3).map(|i| t[i][0].abs()).fold(0.0, f64::max);
+        let s12 = (0..3)
+            .map(|i| t[i][1].abs().max(t[i][2].abs()))
+            .fold(0.0, f64::max);
+        for row in t.iter_mut() {
+            row[0] /= s0;
+            row[1] /= s12;
+            row[2] /= s12;
         }
         let ti = inv3(&t);
 
