@@ -86,6 +86,31 @@ impl EventTracker {
         if n == 0 {
             return None;
         }
+        // A function that is exactly zero at the step start (typically right
+        // after an event) takes its sign from just after the start: probe the
+        // dense output at 1e-12 ... 1e-3 of the step (first non-zero
+        // value wins), and search roots only after the probe.
+        let mut lo_t = [t0; MAX_EVENTS];
+        for frac in [1e-12, 1e-9, 1e-6, 1e-3] {
+            if !self.sign[..n].contains(&0) {
+                break;
+            }
+            let tp = t0 + frac * (t1 - t0);
+            if tp <= t0 {
+                continue;
+            }
+            let mut yp = [0.0; N];
+            let mut gp = [0.0; MAX_EVENTS];
+            dense(tp, &mut yp);
+            eval_g(sys, n, tp, &yp, &mut gp);
+            for j in 0..n {
+                if self.sign[j] == 0 && sgn(gp[j]) != 0 {
+                    self.sign[j] = sgn(gp[j]);
+                    self.g[j] = gp[j];
+                    lo_t[j] = tp;
+                }
+            }
+        }
         let mut g1 = [0.0; MAX_EVENTS];
         eval_g(sys, n, t1, y1, &mut g1);
         let crossed = |sign: &[i8; MAX_EVENTS], g: &[f64; MAX_EVENTS], j: usize| {
@@ -108,13 +133,13 @@ impl EventTracker {
         let mut y = [0.0; N];
         let mut g = [0.0; MAX_EVENTS];
         for i in 0..n {
-            if !crossed(&self.sign, &g_hi, i) {
+            if t_hi <= lo_t[i] || !crossed(&self.sign, &g_hi, i) {
                 continue;
             }
             // Illinois (modified regula falsi) on [a, b], keeping g_i(a) on the
             // start side and g_i(b) on the other side (or zero).
             let s0 = self.sign[i];
-            let (mut a, mut fa) = (t0, self.g[i]);
+            let (mut a, mut fa) = (lo_t[i], self.g[i]);
             let (mut b, mut fb) = (t_hi, g_hi[i]);
             let mut side = 0i8;
             let mut width = b - a;
@@ -166,7 +191,7 @@ impl EventTracker {
         }
         let mut fired = 0u32;
         for j in 0..n {
-            if crossed(&self.sign, &g_hi, j) {
+            if t_hi > lo_t[j] && crossed(&self.sign, &g_hi, j) {
                 fired |= 1 << j;
             }
         }

@@ -210,6 +210,7 @@ impl OdeSystem<2> for Wall {
 /// Bouncing ball with restitution e: Zeno behaviour for e < 1.
 pub struct Ball {
     pub e: f64,
+    pub log: Vec<f64>,
 }
 impl OdeSystem<2> for Ball {
     fn rhs(&mut self, _t: f64, y: &[f64; 2], f: &mut [f64; 2]) {
@@ -225,7 +226,8 @@ impl OdeSystem<2> for Ball {
     fn events(&mut self, _t: f64, y: &[f64; 2], g: &mut [f64]) {
         g[0] = y[0];
     }
-    fn handle_event(&mut self, _t: f64, y: &mut [f64; 2], _which: usize) -> EventAction {
+    fn handle_event(&mut self, t: f64, y: &mut [f64; 2], _which: usize) -> EventAction {
+        self.log.push(t);
         y[0] = 0.0;
         y[1] = -self.e * y[1];
         EventAction::Continue
@@ -256,5 +258,29 @@ impl OdeSystem<3> for Relax {
     }
     fn quadrature(&mut self, _t: f64, y: &[f64; 3], dq: &mut [f64]) {
         dq[0] = y[0];
+    }
+}
+
+/// Relay x' = -1 if up else +1 with the mode switched at x = 0: after the first
+/// crossing it chatters (a sliding mode), so events pile up.
+pub struct Relay {
+    pub up: bool,
+}
+impl OdeSystem<1> for Relay {
+    fn rhs(&mut self, _t: f64, _y: &[f64; 1], f: &mut [f64; 1]) {
+        f[0] = if self.up { -1.0 } else { 1.0 };
+    }
+    fn scale(&self) -> [f64; 1] {
+        [1.0]
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn events(&mut self, _t: f64, y: &[f64; 1], g: &mut [f64]) {
+        g[0] = y[0];
+    }
+    fn handle_event(&mut self, _t: f64, _y: &mut [f64; 1], _which: usize) -> EventAction {
+        self.up = !self.up;
+        EventAction::Continue
     }
 }
