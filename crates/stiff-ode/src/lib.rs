@@ -35,7 +35,7 @@
 //! let mut y = [1.0];
 //! let mut q = [0.0; MAX_QUAD];
 //! solver.integrate(&mut Decay, 0.0, &mut y, &mut q, 1e-3).unwrap();
-//! assert!(y[0].abs() < 1e-6);
+//! assert!((y[0] - (-10f64).exp()).abs() < 1e-9);
 //! ```
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
