@@ -1,0 +1,148 @@
+//! Spool contact: the end stops (MODEL.md reading 6) and Coulomb stick/slip (reading 7) as
+//! discrete modes with event functions, so that the integrator crosses every switch exactly.
+//!
+//! In a resting mode (on a stop, or stuck by friction) `x` is held and `v = 0`; the valve leaves
+//! when the net force `F` (Eq. 7 without friction and stop reaction) exceeds the friction `F_c`
+//! in a direction the mode allows. While moving, the friction sign is fixed by the mode
+//! (`dir = sgn v`), so the equations are smooth between events. Impacts on a stop are fully
+//! inelastic: no energy is gained and nothing chatters.
+
+use serde::{Deserialize, Serialize};
+
+/// The spool's contact mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Contact {
+    /// Moving freely; `dir` (+1 or -1) is the sign of the velocity, which sets the friction sign.
+    Moving {
+        /// Sign of the velocity while moving (the friction force opposes it).
+        dir: i8,
+    },
+    /// Resting on the left stop, `x = 0` (fully open).
+    LeftStop,
+    /// Resting on the right stop, `x = pc.x_max`.
+    RightStop,
+    /// Stuck by Coulomb friction between the stops (only with `pc.F_c > 0`).
+    Stuck,
+}
+
+impl Contact {
+    /// The FMU's `contact` output code: 0 moving, 1 left stop, 2 right stop, 3 stuck.
+    pub fn code(self) -> i32 {
+        match self {
+            Contact::Moving { .. } => 0,
+            Contact::LeftStop => 1,
+            Contact::RightStop => 2,
+            Contact::Stuck => 3,
+        }
+    }
+
+    /// Whether `x` and `v` are held (a stop or sticking).
+    pub fn is_resting(self) -> bool {
+        !matches!(self, Contact::Moving { .. })
+    }
+}
+
+/// What one contact event function watches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactEvent {
+    /// `x` reaching the left stop (g = x).
+    HitLeft,
+    /// `x` reaching the right stop (g = x_max - x).
+    HitRight,
+    /// The velocity reversing (g = v), only with friction.
+    Reverse,
+    /// The net force overcoming friction toward +x (g = F - F_c).
+    BreakAwayRight,
+    /// The net force overcoming friction toward -x (g = -F - F_c).
+    BreakAwayLeft,
+}
+
+/// The event functions active in `contact`, in order; `with_friction` is `F_c > 0`.
+pub fn active_events(contact: Contact, with_friction: bool) -> &'static [ContactEvent] {
+    use ContactEvent::*;
+    match (contact, with_friction) {
+        (Contact::Moving { .. }, true) => &[HitLeft, HitRight, Reverse],
+        (Contact::Moving { .. }, false) => &[HitLeft, HitRight],
+        (Contact::LeftStop, _) => &[BreakAwayRight],
+        (Contact::RightStop, _) => &[BreakAwayLeft],
+        (Contact::Stuck, _) => &[BreakAwayRight, BreakAwayLeft],
+    }
+}
+
+/// Value of event function `e` at displacement `x_m` (m), velocity `v_m_s` (m/s) and net force
+/// `f_net_n` (N), for the right stop `x_max_m` and friction `f_c_n`.
+pub fn event_value(
+    e: ContactEvent,
+    x_m: f64,
+    v_m_s: f64,
+    f_net_n: f64,
+    x_max_m: f64,
+    f_c_n: f64,
+) -> f64 {
+    match e {
+        ContactEvent::HitLeft => x_m,
+        ContactEvent::HitRight => x_max_m - x_m,
+        ContactEvent::Reverse => v_m_s,
+        ContactEvent::BreakAwayRight => f_net_n - f_c_n,
+        ContactEvent::BreakAwayLeft => -f_net_n - f_c_n,
+    }
+}
+
+/// The mode a spool at rest (v = 0) at `x_m` takes under net force `f_net_n`: it moves if the
+/// force overcomes friction in an allowed direction, otherwise it rests (on a stop or stuck).
+pub fn mode_at_rest(x_m: f64, f_net_n: f64, x_max_m: f64, f_c_n: f64) -> Contact {
+    let at_left = x_m <= 0.0;
+    let at_right = x_m >= x_max_m;
+    if f_net_n > f_c_n && !at_right {
+        Contact::Moving { dir: 1 }
+    } else if f_net_n < -f_c_n && !at_left {
+        Contact::Moving { dir: -1 }
+    } else if at_left {
+        Contact::LeftStop
+    } else if at_right {
+        Contact::RightStop
+    } else if f_c_n > 0.0 {
+        Contact::Stuck
+    } else {
+        // Frictionless and exactly balanced: keep moving with zero velocity.
+        Contact::Moving {
+            dir: if f_net_n >= 0.0 { 1 } else { -1 },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resting_modes() {
+        assert_eq!(mode_at_rest(0.0, -5.0, 1e-3, 0.0), Contact::LeftStop);
+        assert_eq!(
+            mode_at_rest(0.0, 5.0, 1e-3, 0.0),
+            Contact::Moving { dir: 1 }
+        );
+        assert_eq!(mode_at_rest(0.0, 5.0, 1e-3, 10.0), Contact::LeftStop);
+        assert_eq!(mode_at_rest(1e-3, 5.0, 1e-3, 0.0), Contact::RightStop);
+        assert_eq!(
+            mode_at_rest(1e-3, -5.0, 1e-3, 0.0),
+            Contact::Moving { dir: -1 }
+        );
+        assert_eq!(mode_at_rest(5e-4, 5.0, 1e-3, 10.0), Contact::Stuck);
+        assert_eq!(
+            mode_at_rest(5e-4, -15.0, 1e-3, 10.0),
+            Contact::Moving { dir: -1 }
+        );
+    }
+
+    #[test]
+    fn every_resting_mode_can_be_left() {
+        for c in [Contact::LeftStop, Contact::RightStop, Contact::Stuck] {
+            let evs = active_events(c, true);
+            assert!(evs.iter().any(|e| matches!(
+                e,
+                ContactEvent::BreakAwayLeft | ContactEvent::BreakAwayRight
+            )));
+        }
+    }
+}

@@ -1,0 +1,304 @@
+//! Parameter validation and the constants the equations use, derived once from [`Parameters`].
+
+use std::f64::consts::PI;
+use std::fmt;
+
+use super::variables::Parameters;
+
+/// A parameter set that makes the model meaningless: names the parameter, its value and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamError {
+    /// Structured name of the offending parameter (as in modelDescription.xml).
+    pub name: &'static str,
+    /// Its value (SI).
+    pub value: f64,
+    /// What is wrong with it.
+    pub reason: String,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} = {} {}", self.name, self.value, self.reason)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// Constants of Eq. 1-14 for one parameter set. Every field is SI; the comment gives the unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Geometry {
+    /// `c_d1 d1 pi sqrt(2/rho)`, m^4/(s Pa^0.5) per m of opening: Eq. 1 is `q1 = k1 a1 S(dp)`.
+    pub k1: f64,
+    /// Same for throttle 2 (Eq. 2).
+    pub k2: f64,
+    /// `c_dc pi sin(theta_c) sqrt(2/rho)`, m/(s Pa^0.5): Eq. 3 is `qc = kc_per_area A(h_c) S(dp)`.
+    pub kc: f64,
+    /// `d_c`, m.
+    pub d_c: f64,
+    /// `sin(2 theta_c) / 2`, 1.
+    pub half_sin_2theta_c: f64,
+    /// Laminar conductance of the clearance d_t (Eq. 4), m^3/(s Pa).
+    pub g_t: f64,
+    /// Laminar conductance of the clearance d_p (Eq. 5), m^3/(s Pa).
+    pub g_p: f64,
+    /// Initial axial openings, m.
+    pub h01: f64,
+    /// Initial axial opening of throttle 2, m.
+    pub h02: f64,
+    /// Squared radial clearances `((D_i - d_i)/2)^2`, m^2 (Eq. 6).
+    pub delta1_sq: f64,
+    /// Squared radial clearance of throttle 2, m^2.
+    pub delta2_sq: f64,
+    /// Spool areas of Eq. 8, m^2.
+    pub a_c: f64,
+    /// `A_u`, m^2.
+    pub a_u: f64,
+    /// `A_m`, m^2.
+    pub a_m: f64,
+    /// `A_p`, m^2.
+    pub a_p: f64,
+    /// `A_d`, m^2.
+    pub a_d: f64,
+    /// `2 pi cos(theta_f) c_d1 d1`, m (Eq. 9, first term per m of opening and Pa).
+    pub fs1: f64,
+    /// `2 pi cos(theta_f) c_d2 d2`, m.
+    pub fs2: f64,
+    /// `pi sqrt(2 rho) c_d1 d1 l_1`, m^2 (kg/m^3)^0.5 (Eq. 10, first term).
+    pub fd1: f64,
+    /// `pi sqrt(2 rho) c_d2 d2 l_2`.
+    pub fd2: f64,
+    /// Spring rate, N/m.
+    pub k: f64,
+    /// Spring precompression, m.
+    pub x0: f64,
+    /// Moving mass `m + m_f`, kg.
+    pub mass: f64,
+    /// Coulomb friction, N.
+    pub f_c: f64,
+    /// Right stop, m.
+    pub x_max: f64,
+    /// Chamber volumes at x = 0, m^3.
+    pub v_m: f64,
+    /// Valve-chamber volume at x = 0, m^3.
+    pub v_c0: f64,
+    /// Damping-chamber volume at x = 0, m^3.
+    pub v_p0: f64,
+    /// Bulk modulus, Pa.
+    pub beta: f64,
+    /// Vapour pressure, Pa.
+    pub p_vap: f64,
+    /// Orifice regularisation pressure, Pa.
+    pub p_tr: f64,
+}
+
+fn positive(name: &'static str, value: f64) -> Result<f64, ParamError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ParamError {
+            name,
+            value,
+            reason: "must be positive and finite".into(),
+        })
+    }
+}
+
+fn non_negative(name: &'static str, value: f64) -> Result<f64, ParamError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(ParamError {
+            name,
+            value,
+            reason: "must be zero or positive and finite".into(),
+        })
+    }
+}
+
+fn unit_interval(name: &'static str, value: f64) -> Result<f64, ParamError> {
+    if value.is_finite() && value > 0.0 && value <= 1.0 {
+        Ok(value)
+    } else {
+        Err(ParamError {
+            name,
+            value,
+            reason: "must lie in (0, 1]".into(),
+        })
+    }
+}
+
+fn acute_angle(name: &'static str, value: f64) -> Result<f64, ParamError> {
+    if value.is_finite() && value > 0.0 && value < 0.5 * PI {
+        Ok(value)
+    } else {
+        Err(ParamError {
+            name,
+            value,
+            reason: "must lie in (0, pi/2) rad".into(),
+        })
+    }
+}
+
+fn less_than(
+    name: &'static str,
+    value: f64,
+    other: &'static str,
+    bound: f64,
+) -> Result<(), ParamError> {
+    if value < bound {
+        Ok(())
+    } else {
+        Err(ParamError {
+            name,
+            value,
+            reason: format!("must be below {other} = {bound}"),
+        })
+    }
+}
+
+fn disc(d: f64) -> f64 {
+    0.25 * PI * d * d
+}
+
+impl Geometry {
+    /// Validates `p` and derives the constants. The first violated rule is reported.
+    pub fn new(p: &Parameters) -> Result<Self, ParamError> {
+        let pc = &p.pc;
+        let dm = &p.damper;
+        let mt = &p.meter;
+        let fl = &p.fluid;
+        positive("pc.D1", pc.D1)?;
+        positive("pc.d1", pc.d1)?;
+        positive("pc.h01", pc.h01)?;
+        positive("pc.D2", pc.D2)?;
+        positive("pc.d2", pc.d2)?;
+        positive("pc.h02", pc.h02)?;
+        positive("pc.D0", pc.D0)?;
+        positive("pc.k", pc.k)?;
+        non_negative("pc.x0", pc.x0)?;
+        positive("pc.m", pc.m)?;
+        non_negative("pc.m_f", pc.m_f)?;
+        positive("pc.V_m", pc.V_m)?;
+        unit_interval("pc.c_d1", pc.c_d1)?;
+        unit_interval("pc.c_d2", pc.c_d2)?;
+        acute_angle("pc.theta_f", pc.theta_f)?;
+        non_negative("pc.l_1", pc.l_1)?;
+        non_negative("pc.l_2", pc.l_2)?;
+        non_negative("pc.F_c", pc.F_c)?;
+        positive("pc.x_max", pc.x_max)?;
+        less_than("pc.d1", pc.d1, "pc.D1", pc.D1)?;
+        less_than("pc.d2", pc.d2, "pc.D2", pc.D2)?;
+        less_than("pc.x_max", pc.x_max, "pc.h01", pc.h01)?;
+        less_than("pc.x_max", pc.x_max, "pc.h02", pc.h02)?;
+        if pc.D0 < pc.d1 {
+            return Err(ParamError {
+                name: "pc.D0",
+                value: pc.D0,
+                reason: format!(
+                    "must be at least pc.d1 = {} (D0 = d1: no compensation)",
+                    pc.d1
+                ),
+            });
+        }
+        positive("damper.d_t", dm.d_t)?;
+        positive("damper.l_t", dm.l_t)?;
+        positive("damper.delta_t", dm.delta_t)?;
+        positive("damper.d_p", dm.d_p)?;
+        positive("damper.l_p", dm.l_p)?;
+        positive("damper.delta_p", dm.delta_p)?;
+        positive("damper.V_p0", dm.V_p0)?;
+        less_than("damper.d_t", dm.d_t, "damper.d_p", dm.d_p)?;
+        positive("meter.d_c", mt.d_c)?;
+        acute_angle("meter.theta_c", mt.theta_c)?;
+        positive("meter.V_c0", mt.V_c0)?;
+        unit_interval("meter.c_dc", mt.c_dc)?;
+        positive("fluid.rho", fl.rho)?;
+        positive("fluid.mu", fl.mu)?;
+        positive("fluid.beta", fl.beta)?;
+        non_negative("fluid.p_vap", fl.p_vap)?;
+        positive("solver.p_tr", p.solver.p_tr)?;
+
+        // Eq. 8.
+        let a_c = disc(pc.D0) + disc(dm.d_t) - disc(pc.d2);
+        let a_u = disc(pc.D0) - disc(pc.d1);
+        let a_m = disc(pc.d2) - disc(pc.d1);
+        let a_p = disc(dm.d_p) - disc(dm.d_t);
+        let a_d = disc(dm.d_p);
+        if a_c <= 0.0 {
+            return Err(ParamError {
+                name: "damper.d_t",
+                value: dm.d_t,
+                reason: format!("gives a non-positive valve-chamber area A_c = {a_c} m2 (Eq. 8)"),
+            });
+        }
+        // The chamber volumes must stay positive over the whole travel.
+        for (name, v0, a) in [
+            ("pc.V_m", pc.V_m, a_m),
+            ("meter.V_c0", mt.V_c0, a_c),
+            ("damper.V_p0", dm.V_p0, a_p),
+        ] {
+            if v0 + a.min(0.0) * pc.x_max <= 0.0 {
+                return Err(ParamError {
+                    name,
+                    value: v0,
+                    reason: format!("leaves no volume at x = pc.x_max = {} m", pc.x_max),
+                });
+            }
+        }
+        let sqrt_2_over_rho = (2.0 / fl.rho).sqrt();
+        let sqrt_2rho = (2.0 * fl.rho).sqrt();
+        let delta1 = 0.5 * (pc.D1 - pc.d1);
+        let delta2 = 0.5 * (pc.D2 - pc.d2);
+        Ok(Self {
+            k1: pc.c_d1 * pc.d1 * PI * sqrt_2_over_rho,
+            k2: pc.c_d2 * pc.d2 * PI * sqrt_2_over_rho,
+            kc: mt.c_dc * PI * mt.theta_c.sin() * sqrt_2_over_rho,
+            d_c: mt.d_c,
+            half_sin_2theta_c: 0.5 * (2.0 * mt.theta_c).sin(),
+            g_t: PI * dm.d_t * dm.delta_t.powi(3) / (12.0 * fl.mu * dm.l_t),
+            g_p: PI * dm.d_p * dm.delta_p.powi(3) / (12.0 * fl.mu * dm.l_p),
+            h01: pc.h01,
+            h02: pc.h02,
+            delta1_sq: delta1 * delta1,
+            delta2_sq: delta2 * delta2,
+            a_c,
+            a_u,
+            a_m,
+            a_p,
+            a_d,
+            fs1: 2.0 * PI * pc.theta_f.cos() * pc.c_d1 * pc.d1,
+            fs2: 2.0 * PI * pc.theta_f.cos() * pc.c_d2 * pc.d2,
+            fd1: PI * sqrt_2rho * pc.c_d1 * pc.d1 * pc.l_1,
+            fd2: PI * sqrt_2rho * pc.c_d2 * pc.d2 * pc.l_2,
+            k: pc.k,
+            x0: pc.x0,
+            mass: pc.m + pc.m_f,
+            f_c: pc.F_c,
+            x_max: pc.x_max,
+            v_m: pc.V_m,
+            v_c0: mt.V_c0,
+            v_p0: dm.V_p0,
+            beta: fl.beta,
+            p_vap: fl.p_vap,
+            p_tr: p.solver.p_tr,
+        })
+    }
+
+    /// Largest needle opening for which Eq. 3's annulus stays positive, m.
+    pub fn h_c_limit(&self) -> f64 {
+        self.d_c / self.half_sin_2theta_c
+    }
+
+    /// Metering-orifice coefficient of Eq. 3, `c_dc pi h_c sin(theta_c) (d_c - h_c/2 sin 2theta_c) sqrt(2/rho)`,
+    /// m^3/(s Pa^0.5), for an opening `h_c` in m (clamped to `[0, h_c_limit]`).
+    #[inline]
+    pub fn metering_coefficient(&self, h_c_m: f64) -> f64 {
+        let h = h_c_m.clamp(0.0, self.h_c_limit());
+        self.kc * h * (self.d_c - h * self.half_sin_2theta_c)
+    }
+
+    /// Laminar conductance of the two damper clearances in series, m^3/(s Pa).
+    pub fn g_series(&self) -> f64 {
+        self.g_t * self.g_p / (self.g_t + self.g_p)
+    }
+}

@@ -1,0 +1,80 @@
+//! The paper's scenarios on the pure model, shared by tests, benchmarks and tools.
+//!
+//! Pressures here are absolute (Pa): the paper's gauge values plus [`P_ATM`].
+
+use super::equations::InputValues;
+use super::steady::{Branch, h_c_for_flow};
+use super::valve::{SimError, Valve};
+use super::variables::{Outputs, Parameters};
+
+/// Atmospheric pressure, Pa: the paper's "0 MPa".
+pub const P_ATM: f64 = 101_325.0;
+/// 1 L/min in m^3/s.
+pub const LPM: f64 = 1e-3 / 60.0;
+/// Fig. 6: inlet pressure before the step and after 15 ms, Pa (2 MPa gauge).
+pub const FIG6_P_LOW: f64 = 2e6 + P_ATM;
+/// Fig. 6: inlet pressure from 0 to 15 ms, Pa (14 MPa gauge).
+pub const FIG6_P_HIGH: f64 = 14e6 + P_ATM;
+/// Fig. 6: time of the pressure fall, s.
+pub const FIG6_T_FALL: f64 = 15e-3;
+/// Fig. 6: end of the run, s.
+pub const FIG6_T_END: f64 = 30e-3;
+/// Fig. 6: initial flow, m^3/s (15 L/min).
+pub const FIG6_Q0: f64 = 15.0 * LPM;
+
+/// Outputs sampled at communication points.
+#[derive(Debug, Clone, Default)]
+pub struct Trace {
+    /// Sample times, s.
+    pub t: Vec<f64>,
+    /// Outputs at those times.
+    pub out: Vec<Outputs>,
+}
+
+impl Trace {
+    /// The largest `|q_d|` difference to `other` over common samples, m^3/s.
+    pub fn max_q_d_difference(&self, other: &Trace) -> f64 {
+        self.out
+            .iter()
+            .zip(&other.out)
+            .map(|(a, b)| (a.q_d - b.q_d).abs())
+            .fold(0.0, f64::max)
+    }
+}
+
+/// The needle opening (m) that gives `q` (m^3/s) at a 2 MPa inlet-outlet difference, outlet at
+/// atmosphere, with parameters `p`.
+pub fn h_c_for_reference_flow(p: &Parameters, q: f64) -> Option<f64> {
+    let g = super::geometry::Geometry::new(p).ok()?;
+    h_c_for_flow(&g, &p.model, q, FIG6_P_LOW, P_ATM, 4e-3)
+}
+
+/// Runs the Fig. 6 scenario (inlet 2 -> 14 MPa at 0 s, back to 2 MPa at 15 ms, outlet at
+/// atmosphere, from the steady state at `h_c`) in communication steps of `comm_step_s`.
+pub fn run_fig6(p: &Parameters, h_c: f64, comm_step_s: f64) -> Result<(Trace, Valve), SimError> {
+    let mut valve = Valve::new(*p)?;
+    let u0 = InputValues {
+        p_u: FIG6_P_LOW,
+        p_d: P_ATM,
+        h_c,
+    };
+    valve.initialize(0.0, u0, true, Branch::Centre)?;
+    let mut trace = Trace {
+        t: vec![0.0],
+        out: vec![valve.outputs()],
+    };
+    let n = (FIG6_T_END / comm_step_s).round() as usize;
+    for k in 0..n {
+        let t = k as f64 * comm_step_s;
+        let p_u = if t < FIG6_T_FALL - 0.5 * comm_step_s {
+            FIG6_P_HIGH
+        } else {
+            FIG6_P_LOW
+        };
+        valve.set_inputs(InputValues { p_u, ..u0 })?;
+        valve.advance(comm_step_s)?;
+        trace.t.push((k + 1) as f64 * comm_step_s);
+        trace.out.push(valve.outputs());
+    }
+    Ok((trace, valve))
+}

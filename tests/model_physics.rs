@@ -1,0 +1,250 @@
+//! Physics of the pure valve model (issue 2): volume conservation, steady state, the static
+//! characteristic, solver agreement and convergence, friction hysteresis.
+
+use pc_flow_control_valve::model::contact::Contact;
+use pc_flow_control_valve::model::equations::InputValues;
+use pc_flow_control_valve::model::geometry::Geometry;
+use pc_flow_control_valve::model::scenario::{
+    FIG6_P_LOW, FIG6_Q0, LPM, P_ATM, h_c_for_reference_flow, run_fig6,
+};
+use pc_flow_control_valve::model::steady::{Branch, steady_state};
+use pc_flow_control_valve::model::{Parameters, Valve, Variables};
+
+fn defaults() -> Parameters {
+    Variables::start_values().params
+}
+
+fn h_c_15() -> f64 {
+    Variables::start_values().inputs.h_c
+}
+
+/// Inlet volume minus outlet volume against the change of stored fluid over the Fig. 6 step.
+fn volume_imbalance(p: &Parameters) -> f64 {
+    let (trace, _) = run_fig6(p, h_c_15(), 1e-4).expect("Fig. 6 runs");
+    trace
+        .out
+        .iter()
+        .map(|o| (o.vol_u - o.vol_d - o.vol_stored).abs() / o.vol_u.abs().max(1e-12))
+        .skip(1)
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn fig6_transient_conserves_volume() {
+    let rel = volume_imbalance(&defaults());
+    assert!(rel < 1e-6, "relative volume imbalance {rel:e}");
+}
+
+#[test]
+fn printed_eq14_does_not_conserve_volume() {
+    // The check above can fail: the paper's printed Eq. 14 (A_p dx/dt) loses volume.
+    let mut p = defaults();
+    p.model.eq14_literal = true;
+    let rel = volume_imbalance(&p);
+    assert!(
+        rel > 1e-4,
+        "printed Eq. 14 should violate the balance, got {rel:e}"
+    );
+}
+
+#[test]
+fn default_h_c_gives_15_lpm_at_2_mpa() {
+    let p = defaults();
+    let h = h_c_for_reference_flow(&p, FIG6_Q0).unwrap();
+    assert!(
+        (h - h_c_15()).abs() < 1e-9,
+        "start value {} m, solver {} m",
+        h_c_15(),
+        h
+    );
+}
+
+#[test]
+fn steady_state_has_zero_derivatives_and_does_not_drift() {
+    let p = defaults();
+    let g = Geometry::new(&p).unwrap();
+    let nominal = [g.x_max, 0.1, 1e6, 1e6, 1e6];
+    for (dp, h_c) in [
+        (2e6, h_c_15()),
+        (8e6, h_c_15()),
+        (14e6, 0.4e-3),
+        (0.3e6, h_c_15()),
+    ] {
+        let u = InputValues {
+            p_u: P_ATM + dp,
+            p_d: P_ATM,
+            h_c,
+        };
+        let s = steady_state(&g, &p.model, &u, Branch::Centre).unwrap();
+        for i in 0..5 {
+            // A derivative that would move the state by 1e-9 of its nominal size in 1 s at most.
+            assert!(
+                s.eval.dydt[i].abs() < 1e-9 * nominal[i] * 1e3,
+                "dp {dp}: dydt[{i}] = {}",
+                s.eval.dydt[i]
+            );
+        }
+        let mut v = Valve::new(p).unwrap();
+        v.initialize(0.0, u, true, Branch::Centre).unwrap();
+        let q0 = v.outputs().q_d;
+        for _ in 0..1000 {
+            v.advance(1e-2).unwrap();
+        }
+        let q1 = v.outputs().q_d;
+        assert!(
+            (q1 - q0).abs() <= 1e-9 * q0.abs().max(1e-9),
+            "dp {dp}: q_d {q0} -> {q1} over 10 s"
+        );
+    }
+}
+
+#[test]
+fn flow_is_held_from_2_to_14_mpa_and_rests_on_left_stop_at_low_difference() {
+    let p = defaults();
+    let g = Geometry::new(&p).unwrap();
+    let u = |dp: f64| InputValues {
+        p_u: P_ATM + dp,
+        p_d: P_ATM,
+        h_c: h_c_15(),
+    };
+    let flows: Vec<f64> = (0..=24)
+        .map(|k| 2e6 + 0.5e6 * k as f64)
+        .map(|dp| {
+            steady_state(&g, &p.model, &u(dp), Branch::Centre)
+                .unwrap()
+                .eval
+                .q_d
+        })
+        .collect();
+    let q_max = flows.iter().cloned().fold(f64::MIN, f64::max);
+    let q_min = flows.iter().cloned().fold(f64::MAX, f64::min);
+    let variation = (q_max - q_min) / FIG6_Q0;
+    assert!(
+        variation < 0.1,
+        "flow varies by {:.1} % from 2 to 14 MPa",
+        variation * 100.0
+    );
+    let low = steady_state(&g, &p.model, &u(0.3e6), Branch::Centre).unwrap();
+    assert_eq!(low.mode.contact, Contact::LeftStop);
+    assert!(
+        low.eval.q_d < FIG6_Q0 * 0.9,
+        "below the control range the flow is short of the setting"
+    );
+}
+
+#[test]
+fn identical_throttles_split_the_drop_in_half() {
+    let p = defaults();
+    assert_eq!(p.pc.d1, p.pc.d2);
+    let mut v = Valve::new(p).unwrap();
+    for dp in [2e6, 6e6, 14e6] {
+        v.initialize(
+            0.0,
+            InputValues {
+                p_u: P_ATM + dp,
+                p_d: P_ATM,
+                h_c: h_c_15(),
+            },
+            true,
+            Branch::Centre,
+        )
+        .unwrap();
+        let r_m = v.outputs().r_m;
+        assert!((r_m - 0.5).abs() < 1e-9, "r_m = {r_m} at {dp} Pa");
+    }
+    // And it can fail: unequal throttles move it.
+    let mut q = p;
+    q.pc.h02 = 1.3 * p.pc.h02;
+    let mut v = Valve::new(q).unwrap();
+    v.initialize(
+        0.0,
+        InputValues {
+            p_u: P_ATM + 8e6,
+            p_d: P_ATM,
+            h_c: h_c_15(),
+        },
+        true,
+        Branch::Centre,
+    )
+    .unwrap();
+    assert!((v.outputs().r_m - 0.5).abs() > 0.01);
+}
+
+#[test]
+fn adaptive_and_rk4_agree_on_fig6_and_tolerance_refinement_converges() {
+    let p = defaults();
+    let mut reference = p;
+    reference.solver.rtol = 1e-10;
+    let (r, _) = run_fig6(&reference, h_c_15(), 1e-4).unwrap();
+    let mut rk4 = p;
+    rk4.solver.method = 2;
+    let (k, _) = run_fig6(&rk4, h_c_15(), 1e-4).unwrap();
+    let (a, _) = run_fig6(&p, h_c_15(), 1e-4).unwrap();
+    let tol = 1e-3 * FIG6_Q0;
+    assert!(
+        a.max_q_d_difference(&k) < tol,
+        "adaptive vs RK4: {:e} m3/s",
+        a.max_q_d_difference(&k)
+    );
+    let errors: Vec<f64> = [1e-4, 1e-6, 1e-8]
+        .iter()
+        .map(|&rtol| {
+            let mut q = p;
+            q.solver.rtol = rtol;
+            run_fig6(&q, h_c_15(), 1e-4)
+                .unwrap()
+                .0
+                .max_q_d_difference(&r)
+        })
+        .collect();
+    assert!(
+        errors[1] < errors[0] && errors[2] < errors[1],
+        "errors {errors:?} do not fall with rtol"
+    );
+    assert!(errors[1] < tol, "rtol 1e-6 error {:e}", errors[1]);
+}
+
+/// Flow at `dp_probe` on a slow ramp of the inlet pressure up to 14 MPa and back.
+fn ramp_flows(p: &Parameters, dp_probe: f64) -> (f64, f64) {
+    let mut v = Valve::new(*p).unwrap();
+    let u0 = InputValues {
+        p_u: FIG6_P_LOW,
+        p_d: P_ATM,
+        h_c: h_c_15(),
+    };
+    v.initialize(0.0, u0, true, Branch::Rising).unwrap();
+    let rate = 12e6; // Pa/s: 1 s from 2 to 14 MPa, slow against the valve's ms dynamics.
+    let (mut up, mut down) = (f64::NAN, f64::NAN);
+    let dt = 1e-3;
+    for dir in [1.0, -1.0] {
+        v.set_input_rate(0, 1, dir * rate).unwrap();
+        for _ in 0..1000 {
+            let before = v.inputs().p_u - P_ATM;
+            v.advance(dt).unwrap();
+            let after = v.inputs().p_u - P_ATM;
+            if (before - dp_probe) * (after - dp_probe) <= 0.0 {
+                if dir > 0.0 {
+                    up = v.outputs().q_d;
+                } else {
+                    down = v.outputs().q_d;
+                }
+            }
+        }
+    }
+    (up, down)
+}
+
+#[test]
+fn coulomb_friction_gives_hysteresis_and_none_without_it() {
+    let mut p = defaults();
+    let (up, down) = ramp_flows(&p, 8e6);
+    assert!(
+        (up - down).abs() / FIG6_Q0 < 1e-3,
+        "F_c = 0: up {up} down {down}"
+    );
+    p.pc.F_c = 5.0;
+    let (up_f, down_f) = ramp_flows(&p, 8e6);
+    let h = (up_f - down_f).abs() / (up_f + down_f) * 100.0;
+    assert!(h > 0.1, "F_c = 5 N: up {up_f} down {down_f}, H = {h} %");
+    let _ = LPM;
+}
