@@ -1,0 +1,326 @@
+//! Checks of value references, access rules and values against the variable table.
+//!
+//! # Access rules (FMI 2.0, section 4.2.4)
+//!
+//! Setting (`fmi2SetXXX`):
+//!
+//! | variable                                  | instantiated | initializationMode | stepComplete |
+//! |-------------------------------------------|:---:|:---:|:---:|
+//! | `parameter`, `fixed`                      | yes | yes | no  |
+//! | `parameter`, `tunable`                    | yes | yes | yes |
+//! | `input`                                   | yes | yes | yes |
+//! | `constant`, `calculatedParameter`, `output`, `local`, `independent` | no | no | no |
+//!
+//! (The standard also lets a `local` or `output` with `initial="exact"`/`"approx"` be set in
+//! `instantiated`; [`VarInfo`] has no `initial`, so they are refused.)
+//!
+//! Reading (`fmi2GetXXX`): in `instantiated`, only variables whose start value is by
+//! definition the value (`initial="exact"`): `constant`s, `parameter`s and `input`s; others
+//! (outputs, calculated parameters, locals) have no defined value before initialization and
+//! are refused. In `initializationMode`, `stepComplete`, `stepFailed`, `terminated` and `error`
+//! every variable may be read.
+
+use crate::machine::MachineState;
+use crate::variables::{Causality, VarInfo, VarType, Variability};
+
+/// FMI name of a base type.
+pub(crate) const fn type_name(ty: VarType) -> &'static str {
+    match ty {
+        VarType::Real => "Real",
+        VarType::Integer => "Integer",
+        VarType::Boolean => "Boolean",
+        VarType::String => "String",
+    }
+}
+
+/// FMI name of a causality.
+pub(crate) const fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+/// FMI name of a variability.
+pub(crate) const fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+const fn type_code(ty: VarType) -> u8 {
+    match ty {
+        VarType::Real => 0,
+        VarType::Integer => 1,
+        VarType::Boolean => 2,
+        VarType::String => 3,
+    }
+}
+
+/// Lookup of variables by (base type, value reference), whatever the order of the table.
+#[derive(Debug, Clone)]
+pub(crate) struct VarIndex {
+    vars: &'static [VarInfo],
+    /// `(type code, vr, index in vars)`, sorted by `(type code, vr)`; for aliases the first
+    /// table entry comes first (stable sort).
+    keys: Vec<(u8, u32, usize)>,
+}
+
+impl VarIndex {
+    /// Builds the index.
+    pub(crate) fn new(vars: &'static [VarInfo]) -> Self {
+        let mut keys: Vec<(u8, u32, usize)> = vars
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (type_code(v.ty), v.vr, i))
+            .collect();
+        keys.sort_by_key(|&(t, vr, _)| (t, vr));
+        VarIndex { vars, keys }
+    }
+
+    fn position(&self, ty: VarType, vr: u32) -> Option<&'static VarInfo> {
+        let key = (type_code(ty), vr);
+        let at = self.keys.partition_point(|&(t, v, _)| (t, v) < key);
+        match self.keys.get(at) {
+            Some(&(t, v, i)) if (t, v) == key => Some(&self.vars[i]),
+            _ => None,
+        }
+    }
+
+    /// The variable of base type `ty` with value reference `vr`, or a message saying why not
+    /// (unknown reference, or a variable of another type).
+    pub(crate) fn find(&self, ty: VarType, vr: u32) -> Result<&'static VarInfo, String> {
+        if let Some(v) = self.position(ty, vr) {
+            return Ok(v);
+        }
+        let others: Vec<String> = [
+            VarType::Real,
+            VarType::Integer,
+            VarType::Boolean,
+            VarType::String,
+        ]
+        .into_iter()
+        .filter(|&t| t != ty)
+        .filter_map(|t| self.position(t, vr))
+        .map(|v| format!("the {} variable {}", type_name(v.ty), v.name))
+        .collect();
+        if others.is_empty() {
+            Err(format!(
+                "unknown value reference {vr} (no {} variable has it)",
+                type_name(ty)
+            ))
+        } else {
+            Err(format!(
+                "value reference {vr} is {}, not a {}",
+                others.join(" and "),
+                type_name(ty)
+            ))
+        }
+    }
+}
+
+/// Checks a variable table once, at instantiation: bounds ordered and not NaN, Real nominal
+/// finite and positive, names non-empty, parameters fixed or tunable.
+pub(crate) fn validate_table(vars: &[VarInfo]) -> Result<(), String> {
+    for v in vars {
+        let what = format!("variable {:?} (vr {})", v.name, v.vr);
+        if v.name.is_empty() {
+            return Err(format!("{what} has an empty name"));
+        }
+        if matches!(v.ty, VarType::Real | VarType::Integer)
+            && (v.min.is_nan() || v.max.is_nan() || v.min > v.max)
+        {
+            return Err(format!("{what} has min = {} > max = {}", v.min, v.max));
+        }
+        if v.ty == VarType::Real && !(v.nominal.is_finite() && v.nominal > 0.0) {
+            return Err(format!(
+                "{what} has nominal = {}, not a finite positive number",
+                v.nominal
+            ));
+        }
+        if matches!(
+            v.causality,
+            Causality::Parameter | Causality::CalculatedParameter
+        ) && !matches!(v.variability, Variability::Fixed | Variability::Tunable)
+        {
+            return Err(format!(
+                "{what} is a {} of variability {}, which must be fixed or tunable",
+                causality_name(v.causality),
+                variability_name(v.variability)
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Short description for messages, e.g. `tau (fixed parameter)`.
+pub(crate) fn describe(v: &VarInfo) -> String {
+    if v.variability == Variability::Constant {
+        format!("{} (constant)", v.name)
+    } else {
+        format!(
+            "{} ({} {})",
+            v.name,
+            variability_name(v.variability),
+            causality_name(v.causality)
+        )
+    }
+}
+
+/// Whether `v` may be set in `state`; `Err` says why not.
+pub(crate) fn may_set(v: &VarInfo, state: MachineState) -> Result<(), String> {
+    use MachineState::{InitializationMode, Instantiated, StepComplete};
+    let allowed: &[MachineState] = match (v.causality, v.variability) {
+        (_, Variability::Constant) => &[],
+        (Causality::Parameter, Variability::Tunable) | (Causality::Input, _) => {
+            &[Instantiated, InitializationMode, StepComplete]
+        }
+        (Causality::Parameter, _) => &[Instantiated, InitializationMode],
+        _ => &[],
+    };
+    if allowed.contains(&state) {
+        Ok(())
+    } else if allowed.is_empty() {
+        Err(format!("{} can never be set", describe(v)))
+    } else {
+        let names: Vec<&str> = allowed.iter().map(|s| s.name()).collect();
+        Err(format!(
+            "{} cannot be set in state {}, only in {}",
+            describe(v),
+            state.name(),
+            names.join(", ")
+        ))
+    }
+}
+
+/// Whether `v` may be read in `state` (the function's own state rule already passed).
+pub(crate) fn may_get(v: &VarInfo, state: MachineState) -> Result<(), String> {
+    let exact_start = v.variability == Variability::Constant
+        || matches!(v.causality, Causality::Parameter | Causality::Input);
+    if state == MachineState::Instantiated && !exact_start {
+        Err(format!(
+            "{} has no value before fmi2EnterInitializationMode (state instantiated)",
+            describe(v)
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// `value` is finite and within the declared range of `v`.
+pub(crate) fn check_real(v: &VarInfo, value: f64) -> Result<(), String> {
+    if !value.is_finite() {
+        return Err(format!("{} = {value} is not a finite number", v.name));
+    }
+    check_range(v, value, &value.to_string())
+}
+
+/// `value` is within the declared range of `v`.
+pub(crate) fn check_integer(v: &VarInfo, value: i32) -> Result<(), String> {
+    check_range(v, f64::from(value), &value.to_string())
+}
+
+fn check_range(v: &VarInfo, value: f64, shown: &str) -> Result<(), String> {
+    if value < v.min || value > v.max {
+        Err(format!(
+            "{} = {shown} is outside its range [{}, {}]",
+            v.name, v.min, v.max
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const fn var(name: &'static str, vr: u32, ty: VarType, c: Causality, v: Variability) -> VarInfo {
+        VarInfo {
+            name,
+            vr,
+            ty,
+            causality: c,
+            variability: v,
+            min: f64::NEG_INFINITY,
+            max: f64::INFINITY,
+            nominal: 1.0,
+            unit: "",
+        }
+    }
+
+    static UNSORTED: [VarInfo; 4] = [
+        var("b", 7, VarType::Real, Causality::Output, Variability::Continuous),
+        var("a", 2, VarType::Real, Causality::Input, Variability::Continuous),
+        var("n", 2, VarType::Integer, Causality::Parameter, Variability::Fixed),
+        var("alias_b", 7, VarType::Real, Causality::Local, Variability::Continuous),
+    ];
+
+    #[test]
+    fn lookup_unsorted_sparse_and_typed() {
+        let idx = VarIndex::new(&UNSORTED);
+        assert_eq!(idx.find(VarType::Real, 2).unwrap().name, "a");
+        assert_eq!(idx.find(VarType::Integer, 2).unwrap().name, "n");
+        assert_eq!(idx.find(VarType::Real, 7).unwrap().name, "b", "first alias wins");
+        let e = idx.find(VarType::Boolean, 2).unwrap_err();
+        assert!(e.contains("the Real variable a") && e.contains("the Integer variable n"), "{e}");
+        let e = idx.find(VarType::Real, 3).unwrap_err();
+        assert!(e.contains("unknown value reference 3"), "{e}");
+    }
+
+    #[test]
+    fn set_rules() {
+        use MachineState::*;
+        let fixed = var("p", 0, VarType::Real, Causality::Parameter, Variability::Fixed);
+        let tunable = var("k", 0, VarType::Real, Causality::Parameter, Variability::Tunable);
+        let input = var("u", 0, VarType::Real, Causality::Input, Variability::Continuous);
+        let output = var("y", 0, VarType::Real, Causality::Output, Variability::Continuous);
+        assert!(may_set(&fixed, Instantiated).is_ok());
+        assert!(may_set(&fixed, InitializationMode).is_ok());
+        let e = may_set(&fixed, StepComplete).unwrap_err();
+        assert!(e.contains("p (fixed parameter)") && e.contains("stepComplete"), "{e}");
+        assert!(may_set(&tunable, StepComplete).is_ok());
+        assert!(may_set(&input, StepComplete).is_ok());
+        assert!(may_set(&output, Instantiated).is_err());
+        assert!(may_get(&output, Instantiated).is_err());
+        assert!(may_get(&output, InitializationMode).is_ok());
+        assert!(may_get(&fixed, Instantiated).is_ok());
+    }
+
+    #[test]
+    fn value_checks() {
+        let mut v = var("x", 0, VarType::Real, Causality::Input, Variability::Continuous);
+        v.min = 0.0;
+        v.max = 2.0;
+        assert!(check_real(&v, 1.0).is_ok());
+        assert_eq!(
+            check_real(&v, f64::NAN).unwrap_err(),
+            "x = NaN is not a finite number"
+        );
+        assert_eq!(
+            check_real(&v, 3.5).unwrap_err(),
+            "x = 3.5 is outside its range [0, 2]"
+        );
+        assert!(check_integer(&v, -1).is_err());
+    }
+
+    #[test]
+    fn table_validation() {
+        let mut v = var("x", 0, VarType::Real, Causality::Input, Variability::Continuous);
+        assert!(validate_table(&[v]).is_ok());
+        v.nominal = 0.0;
+        assert!(validate_table(&[v]).unwrap_err().contains("nominal"));
+        v.nominal = 1.0;
+        v.min = 3.0;
+        v.max = 1.0;
+        assert!(validate_table(&[v]).unwrap_err().contains("min"));
+    }
+}

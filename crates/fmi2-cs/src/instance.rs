@@ -1,0 +1,1184 @@
+//! One FMU instance: the model, the state machine, the clock, the logger; the safe core that
+//! the C boundary ([`crate::boundary`]) calls, usable from Rust directly (tests, fuzzing).
+//!
+//! Every public operation is named after the FMI function it implements and
+//!
+//! 1. checks that the function may be called in the current [`MachineState`] (else
+//!    `fmi2Error`, logged with the function and the state),
+//! 2. checks its arguments (value references, access rules, values) before changing anything,
+//! 3. calls the model, and
+//! 4. moves the state machine: any `fmi2Error` puts the instance into `error` (from which
+//!    only reading, restoring an FMU state, `fmi2Reset` and freeing remain), any `fmi2Fatal`
+//!    into `fatal` (only freeing remains), as the FMI 2.0 standard prescribes.
+//!
+//! # Time
+//!
+//! `fmi2DoStep(t, h)` requires `|t - time| <= 1e-9 * max(1, |time|)` where `time` is the end of
+//! the previous step (or the start time). A long run of `t += h` in the importer and in the
+//! FMU drifts apart by rounding (about `1e-16 * |t|` per step); the tolerance covers `1e7`
+//! steps of worst-case drift and is still far below any sensible step size. The model is then
+//! called with the importer's `t`, and the new time is `t + h` as the importer computes it, so
+//! the two clocks cannot drift further apart. The same tolerance applies to the stop time.
+
+use std::ffi::CString;
+use std::ptr::NonNull;
+
+use crate::checks::{self, VarIndex};
+use crate::directional;
+use crate::logging::{CAT_ALL, Ctx, LogRecord, Logger, c_string_lossy};
+use crate::machine::{self as m, FnRule, MachineState};
+use crate::model::{ErrorStatus, Fmi2Model, ModelError};
+use crate::state_bytes;
+use crate::status::Status;
+use crate::sys;
+use crate::variables::{Causality, VarInfo, VarType, Variability};
+
+/// Relative tolerance for matching `currentCommunicationPoint` with the instance time (see
+/// the module documentation).
+pub const TIME_TOLERANCE: f64 = 1e-9;
+
+/// The absolute tolerance at time `t`: `TIME_TOLERANCE * max(1, |t|)`.
+pub fn time_tolerance(t: f64) -> f64 {
+    TIME_TOLERANCE * t.abs().max(1.0)
+}
+
+/// Time-related part of an instance, saved in FMU states.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Clock {
+    /// Current communication point.
+    pub(crate) time: f64,
+    /// End of the last successful step (`fmi2LastSuccessfulTime`).
+    pub(crate) last_successful_time: f64,
+    /// Start time of `fmi2SetupExperiment`.
+    pub(crate) start_time: f64,
+    /// Stop time of `fmi2SetupExperiment`, if defined.
+    pub(crate) stop_time: Option<f64>,
+    /// Tolerance of `fmi2SetupExperiment`, if defined.
+    pub(crate) tolerance: Option<f64>,
+    /// Whether `fmi2SetupExperiment` was called.
+    pub(crate) experiment_set: bool,
+    /// Status of the last `fmi2DoStep` (`fmi2DoStepStatus`).
+    pub(crate) last_step: Status,
+}
+
+impl Default for Clock {
+    fn default() -> Self {
+        Clock {
+            time: 0.0,
+            last_successful_time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            tolerance: None,
+            experiment_set: false,
+            last_step: Status::Ok,
+        }
+    }
+}
+
+/// A saved FMU state (`fmi2FMUstate`): a clone of the model, the clock and the state machine
+/// state. Restoring it reproduces the following steps bit for bit.
+#[derive(Clone)]
+pub struct FmuState<M> {
+    pub(crate) model: M,
+    pub(crate) clock: Clock,
+    pub(crate) machine: MachineState,
+}
+
+impl<M> FmuState<M> {
+    /// The saved model.
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// The saved time (current communication point).
+    pub fn time(&self) -> f64 {
+        self.clock.time
+    }
+
+    /// The saved state machine state.
+    pub fn machine_state(&self) -> MachineState {
+        self.machine
+    }
+}
+
+/// FMU states handed out to the importer as `fmi2FMUstate` pointers. The instance owns them:
+/// pointers are checked against this list before any use (a foreign or freed pointer is
+/// refused without being dereferenced), and `fmi2FreeInstance` frees those the importer did
+/// not free.
+pub(crate) struct StateRegistry<M> {
+    live: Vec<NonNull<FmuState<M>>>,
+}
+
+// SAFETY: the registry exclusively owns the boxes its pointers came from (like a
+// `Vec<Box<FmuState<M>>>`), so sending it is sending `FmuState<M>`s, which are `Send` when `M`
+// is.
+unsafe impl<M: Send> Send for StateRegistry<M> {}
+
+impl<M> StateRegistry<M> {
+    fn new() -> Self {
+        StateRegistry { live: Vec::new() }
+    }
+
+    /// Boxes `state` and returns the pointer for the importer.
+    pub(crate) fn insert(&mut self, state: FmuState<M>) -> NonNull<FmuState<M>> {
+        let ptr = NonNull::from(Box::leak(Box::new(state)));
+        self.live.push(ptr);
+        ptr
+    }
+
+    /// The registered state behind an importer's pointer, `None` if it is not one of ours.
+    pub(crate) fn find(&self, ptr: sys::fmi2FMUstate) -> Option<NonNull<FmuState<M>>> {
+        self.live
+            .iter()
+            .copied()
+            .find(|p| p.as_ptr().cast::<std::ffi::c_void>() == ptr)
+    }
+
+    /// Frees a registered state; `false` if it is not one of ours.
+    pub(crate) fn remove(&mut self, ptr: sys::fmi2FMUstate) -> bool {
+        match self
+            .live
+            .iter()
+            .position(|p| p.as_ptr().cast::<std::ffi::c_void>() == ptr)
+        {
+            Some(i) => {
+                let p = self.live.swap_remove(i);
+                // SAFETY: `p` came from `Box::leak` in `insert` and was just removed from the
+                // list, so this is the only owner and the box is freed exactly once.
+                drop(unsafe { Box::from_raw(p.as_ptr()) });
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Number of live states.
+    pub(crate) fn len(&self) -> usize {
+        self.live.len()
+    }
+}
+
+impl<M> Drop for StateRegistry<M> {
+    fn drop(&mut self) {
+        for p in self.live.drain(..) {
+            // SAFETY: as in `remove`: each pointer is owned only by this list.
+            drop(unsafe { Box::from_raw(p.as_ptr()) });
+        }
+    }
+}
+
+/// FNV-1a (64 bit) at compile time, for the instance tag.
+const fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut i = 0;
+    while i < bytes.len() {
+        h ^= bytes[i] as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        i += 1;
+    }
+    h
+}
+
+/// Tag in the first word of every live instance of model `M`.
+struct Tag<M>(std::marker::PhantomData<M>);
+
+impl<M: Fmi2Model> Tag<M> {
+    const LIVE: u64 = fnv1a(M::GUID.as_bytes()) ^ 0x4649_3243_5349_4e53;
+}
+
+/// One FMU instance of model `M` (`fmi2Component` points to one of these).
+#[repr(C)]
+pub struct Instance<M: Fmi2Model> {
+    /// [`Tag::LIVE`] while alive, 0 once freed: lets the boundary refuse pointers that are
+    /// obviously not an instance of this FMU.
+    tag: u64,
+    model: M,
+    logger: Logger,
+    index: VarIndex,
+    resource_location: Option<String>,
+    visible: bool,
+    machine: MachineState,
+    clock: Clock,
+    /// Strings of the last `fmi2GetString`, valid until the next one (the standard requires
+    /// only until the next call of any function).
+    strings: Vec<CString>,
+    /// FMU states handed out through the C API.
+    pub(crate) states: StateRegistry<M>,
+}
+
+/// Shorthand: the result of an operation's body; `Err` carries `Error`, `Fatal` (which move
+/// the state machine) or `Discard` (which does not).
+type Op<T> = Result<T, Status>;
+
+impl<M: Fmi2Model> Instance<M> {
+    /// `fmi2Instantiate` after the C arguments were checked: checks the GUID and the variable
+    /// table and instantiates the model. On failure the reason is logged through `logger`,
+    /// which is handed back.
+    pub(crate) fn create(
+        mut logger: Logger,
+        guid: &str,
+        resource_location: Option<&str>,
+        visible: bool,
+    ) -> Result<Self, Logger> {
+        let name = m::INSTANTIATE.name;
+        if guid != M::GUID {
+            logger.log_status(
+                Status::Error,
+                &format!(
+                    "{name}: fmuGUID \"{guid}\" does not match the GUID \"{}\" of {}",
+                    M::GUID,
+                    M::MODEL_IDENTIFIER
+                ),
+            );
+            return Err(logger);
+        }
+        if let Err(e) = checks::validate_table(M::VARIABLES) {
+            logger.log_status(
+                Status::Error,
+                &format!(
+                    "{name}: the variable table of {} is invalid: {e}",
+                    M::MODEL_IDENTIFIER
+                ),
+            );
+            return Err(logger);
+        }
+        let model = match M::instantiate(resource_location) {
+            Ok(model) => model,
+            Err(e) => {
+                logger.log_status(Status::Error, &format!("{name}: {e}"));
+                return Err(logger);
+            }
+        };
+        let mut instance = Instance {
+            tag: Tag::<M>::LIVE,
+            model,
+            logger,
+            index: VarIndex::new(M::VARIABLES),
+            resource_location: resource_location.map(str::to_owned),
+            visible,
+            machine: MachineState::Instantiated,
+            clock: Clock::default(),
+            strings: Vec::new(),
+            states: StateRegistry::new(),
+        };
+        instance.trace(|| {
+            format!(
+                "{name}: instance of {} created (GUID {}, resources {:?}, visible {visible})",
+                M::MODEL_IDENTIFIER,
+                M::GUID,
+                resource_location
+            )
+        });
+        Ok(instance)
+    }
+
+    /// An instance whose log is kept in memory (see [`Instance::take_log`]); the Rust
+    /// counterpart of `fmi2Instantiate` for Co-Simulation. On failure, returns the log.
+    pub fn new_with_memory_log(
+        instance_name: &str,
+        guid: &str,
+        resource_location: Option<&str>,
+        logging_on: bool,
+    ) -> Result<Self, Vec<LogRecord>> {
+        let logger = Logger::memory(instance_name, M::LOG_CATEGORIES, logging_on);
+        Self::create(logger, guid, resource_location, false).map_err(|mut l| l.take_records())
+    }
+
+    /// Whether `tag` is the tag of a live instance of `M` (for the boundary).
+    pub(crate) fn is_live_tag(tag: u64) -> bool {
+        tag == Tag::<M>::LIVE
+    }
+
+    /// Marks the instance as freed (for the boundary, just before it is dropped).
+    pub(crate) fn mark_freed(&mut self) {
+        self.trace(|| format!("{}: freeing the instance", m::FREE_INSTANCE.name));
+        self.tag = 0;
+    }
+
+    /// Takes the messages of an instance made by [`Instance::new_with_memory_log`] (empty for
+    /// an instance that logs through the importer's callback).
+    pub fn take_log(&mut self) -> Vec<LogRecord> {
+        self.logger.take_records()
+    }
+
+    /// Current state machine state.
+    pub fn machine_state(&self) -> MachineState {
+        self.machine
+    }
+
+    /// Current communication point.
+    pub fn time(&self) -> f64 {
+        self.clock.time
+    }
+
+    /// The model (e.g. for tests).
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// Whether the importer asked for a visible instance (`visible` of `fmi2Instantiate`).
+    pub fn visible(&self) -> bool {
+        self.visible
+    }
+
+    /// Number of FMU states handed out through the C API and not yet freed.
+    pub fn live_fmu_states(&self) -> usize {
+        self.states.len()
+    }
+
+    /// Strings of the last successful [`Instance::get_string`].
+    pub fn last_strings(&self) -> &[CString] {
+        &self.strings
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Plumbing
+
+    /// Sends a debug trace line (category `logAll`) if that is enabled; `message` is only
+    /// formatted then.
+    fn trace(&mut self, message: impl FnOnce() -> String) {
+        if self.logger.is_enabled(Status::Ok, CAT_ALL) {
+            let text = message();
+            self.logger.log(Status::Ok, CAT_ALL, &text);
+        }
+    }
+
+    /// Logs `func: message` as an error and returns `Err(Status::Error)`.
+    pub(crate) fn fail<T>(&mut self, func: &str, message: impl std::fmt::Display) -> Op<T> {
+        self.logger
+            .log_status(Status::Error, &format!("{func}: {message}"));
+        Err(Status::Error)
+    }
+
+    /// Logs `func: message` with `status` (for `Discard` answers) and returns `Err(status)`.
+    fn answer<T>(&mut self, status: Status, func: &str, message: impl std::fmt::Display) -> Op<T> {
+        self.logger.log_status(status, &format!("{func}: {message}"));
+        Err(status)
+    }
+
+    /// Moves the state machine after a call that returned `status`.
+    fn settle(&mut self, status: Status) {
+        match status {
+            Status::Fatal => self.machine = MachineState::Fatal,
+            Status::Error if self.machine != MachineState::Fatal => {
+                self.machine = MachineState::Error
+            }
+            _ => {}
+        }
+    }
+
+    /// Runs the body of the FMI function `rule` if the state machine allows it, and settles
+    /// the state machine afterwards.
+    pub(crate) fn run<T>(&mut self, rule: FnRule, body: impl FnOnce(&mut Self) -> Op<T>) -> Op<T> {
+        let result = if rule.allowed.contains(self.machine) {
+            body(self)
+        } else {
+            let why = format!(
+                "not allowed in state {} (allowed in: {})",
+                self.machine.name(),
+                rule.allowed.names()
+            );
+            self.fail(rule.name, why)
+        };
+        if let Err(status) = result {
+            self.settle(status);
+        }
+        result
+    }
+
+    /// After a panic in `func`: marks the instance fatal and logs it.
+    pub(crate) fn mark_fatal(&mut self, func: &str, panic_message: &str) {
+        self.machine = MachineState::Fatal;
+        self.logger.log_status(
+            Status::Fatal,
+            &format!(
+                "{func}: panic in the FMU: {panic_message}; the instance is unusable and may \
+                 only be freed"
+            ),
+        );
+    }
+
+    /// Logs a model failure of `func` and returns its status (`Discard` becomes `Error` unless
+    /// `discard_ok`).
+    fn model_failure(&mut self, func: &str, e: ModelError, discard_ok: bool) -> Status {
+        let status = match e.status {
+            ErrorStatus::Discard if !discard_ok => Status::Error,
+            s => s.status(),
+        };
+        self.logger
+            .log_status(status, &format!("{func}: {}", e.message));
+        status
+    }
+
+    /// Checks that the two lengths of a call match (Rust API only: C passes one count).
+    fn same_len(&mut self, func: &str, vrs: usize, values: usize) -> Op<()> {
+        if vrs == values {
+            Ok(())
+        } else {
+            self.fail(
+                func,
+                format!("{vrs} value references but {values} values"),
+            )
+        }
+    }
+
+    /// The variable to read, or a logged error.
+    fn readable(&mut self, func: &str, ty: VarType, vr: u32) -> Op<&'static VarInfo> {
+        let found = self
+            .index
+            .find(ty, vr)
+            .and_then(|v| checks::may_get(v, self.machine).map(|()| v));
+        match found {
+            Ok(v) => Ok(v),
+            Err(e) => self.fail(func, e),
+        }
+    }
+
+    /// The variable to set, or a logged error.
+    fn settable(&mut self, func: &str, ty: VarType, vr: u32) -> Op<&'static VarInfo> {
+        let found = self
+            .index
+            .find(ty, vr)
+            .and_then(|v| checks::may_set(v, self.machine).map(|()| v));
+        match found {
+            Ok(v) => Ok(v),
+            Err(e) => self.fail(func, e),
+        }
+    }
+
+    /// Name of variable `vr` of type `ty` for messages, or `vr N` if there is none.
+    pub(crate) fn var_name(&self, ty: VarType, vr: u32) -> String {
+        match self.index.find(ty, vr) {
+            Ok(v) => v.name.to_owned(),
+            Err(_) => format!("vr {vr}"),
+        }
+    }
+
+    /// The variable of an already validated `(ty, vr)`.
+    fn known(&self, ty: VarType, vr: u32) -> &'static VarInfo {
+        self.index
+            .find(ty, vr)
+            .expect("value reference validated before")
+    }
+
+    fn ctx_call<T>(&mut self, f: impl FnOnce(&mut M, &mut Ctx<'_>) -> T) -> T {
+        let mut ctx = Ctx::new(&mut self.logger);
+        f(&mut self.model, &mut ctx)
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Common functions
+
+    /// `fmi2SetDebugLogging`.
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> Status {
+        flatten(self.run(m::SET_DEBUG_LOGGING, |s| {
+            s.op_set_debug_logging(logging_on, categories)
+        }))
+    }
+
+    pub(crate) fn op_set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Op<Status> {
+        match self.logger.set_debug_logging(on, categories) {
+            Ok(()) => {
+                self.trace(|| {
+                    format!(
+                        "{}: logging {} for {}",
+                        m::SET_DEBUG_LOGGING.name,
+                        if on { "on" } else { "off" },
+                        if categories.is_empty() {
+                            "all categories".to_owned()
+                        } else {
+                            categories.join(", ")
+                        }
+                    )
+                });
+                Ok(Status::Ok)
+            }
+            Err(e) => self.fail(m::SET_DEBUG_LOGGING.name, e),
+        }
+    }
+
+    /// `fmi2SetupExperiment`.
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Status {
+        flatten(self.run(m::SETUP_EXPERIMENT, |s| {
+            s.op_setup_experiment(tolerance, start_time, stop_time)
+        }))
+    }
+
+    fn op_setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Op<Status> {
+        let name = m::SETUP_EXPERIMENT.name;
+        if !start.is_finite() {
+            return self.fail(name, format!("startTime = {start} is not a finite number"));
+        }
+        if let Some(tol) = tolerance
+            && !(tol.is_finite() && tol > 0.0)
+        {
+            return self.fail(name, format!("tolerance = {tol} is not a finite positive number"));
+        }
+        if let Some(stop) = stop
+            && !(stop.is_finite() && stop >= start)
+        {
+            return self.fail(
+                name,
+                format!("stopTime = {stop} is not a finite number >= startTime = {start}"),
+            );
+        }
+        if let Err(e) = self.model.setup_experiment(tolerance, start, stop) {
+            return self.fail(name, e);
+        }
+        self.clock = Clock {
+            time: start,
+            last_successful_time: start,
+            start_time: start,
+            stop_time: stop,
+            tolerance,
+            experiment_set: true,
+            last_step: Status::Ok,
+        };
+        self.trace(|| {
+            format!("{name}: tolerance {tolerance:?}, startTime {start}, stopTime {stop:?}")
+        });
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        flatten(self.run(m::ENTER_INITIALIZATION_MODE, |s| {
+            let name = m::ENTER_INITIALIZATION_MODE.name;
+            if !s.clock.experiment_set {
+                s.trace(|| format!("{name}: fmi2SetupExperiment was not called; startTime = 0"));
+            }
+            match s.ctx_call(|model, ctx| model.enter_initialization(ctx)) {
+                Ok(()) => {
+                    s.machine = MachineState::InitializationMode;
+                    s.trace(|| format!("{name}: state initializationMode"));
+                    Ok(Status::Ok)
+                }
+                Err(e) => Err(s.model_failure(name, e, false)),
+            }
+        }))
+    }
+
+    /// `fmi2ExitInitializationMode`.
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        flatten(self.run(m::EXIT_INITIALIZATION_MODE, |s| {
+            let name = m::EXIT_INITIALIZATION_MODE.name;
+            match s.ctx_call(|model, ctx| model.exit_initialization(ctx)) {
+                Ok(()) => {
+                    s.machine = MachineState::StepComplete;
+                    s.clock.last_successful_time = s.clock.time;
+                    let t = s.clock.time;
+                    s.trace(|| format!("{name}: state stepComplete at t = {t}"));
+                    Ok(Status::Ok)
+                }
+                Err(e) => Err(s.model_failure(name, e, false)),
+            }
+        }))
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) -> Status {
+        flatten(self.run(m::TERMINATE, |s| {
+            s.model.terminate();
+            s.machine = MachineState::Terminated;
+            s.trace(|| format!("{}: state terminated", m::TERMINATE.name));
+            Ok(Status::Ok)
+        }))
+    }
+
+    /// `fmi2Reset`: back to `instantiated` with the start values (the model is instantiated
+    /// anew with the same resource location); logging settings and handed-out FMU states are
+    /// kept.
+    pub fn reset(&mut self) -> Status {
+        flatten(self.run(m::RESET, |s| {
+            let name = m::RESET.name;
+            match M::instantiate(s.resource_location.as_deref()) {
+                Ok(model) => {
+                    s.model = model;
+                    s.clock = Clock::default();
+                    s.strings.clear();
+                    s.machine = MachineState::Instantiated;
+                    s.trace(|| format!("{name}: state instantiated"));
+                    Ok(Status::Ok)
+                }
+                Err(e) => s.fail(name, e),
+            }
+        }))
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Getters and setters
+
+    /// `fmi2GetReal`.
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
+        flatten(self.run(m::GET_REAL, |s| s.op_get_real(vrs, values)))
+    }
+
+    pub(crate) fn op_get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Op<Status> {
+        let name = m::GET_REAL.name;
+        self.same_len(name, vrs.len(), values.len())?;
+        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+            self.readable(name, VarType::Real, vr)?;
+            *out = self.model.get_real(vr);
+        }
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2GetInteger`.
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Status {
+        flatten(self.run(m::GET_INTEGER, |s| s.op_get_integer(vrs, values)))
+    }
+
+    pub(crate) fn op_get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Op<Status> {
+        let name = m::GET_INTEGER.name;
+        self.same_len(name, vrs.len(), values.len())?;
+        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+            self.readable(name, VarType::Integer, vr)?;
+            *out = self.model.get_integer(vr);
+        }
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2GetBoolean`.
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Status {
+        flatten(self.run(m::GET_BOOLEAN, |s| s.op_get_boolean(vrs, values)))
+    }
+
+    pub(crate) fn op_get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Op<Status> {
+        let name = m::GET_BOOLEAN.name;
+        self.same_len(name, vrs.len(), values.len())?;
+        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+            self.readable(name, VarType::Boolean, vr)?;
+            *out = self.model.get_boolean(vr);
+        }
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2GetString`: the values are in [`Instance::last_strings`] afterwards.
+    pub fn get_string(&mut self, vrs: &[u32]) -> Status {
+        flatten(self.run(m::GET_STRING, |s| s.op_get_string(vrs)))
+    }
+
+    pub(crate) fn op_get_string(&mut self, vrs: &[u32]) -> Op<Status> {
+        let name = m::GET_STRING.name;
+        let mut strings = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            self.readable(name, VarType::String, vr)?;
+            strings.push(c_string_lossy(&self.model.get_string(vr)));
+        }
+        self.strings = strings;
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2SetReal`: all values are checked (access rule, finite, `[min, max]`) before any is
+    /// set.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        flatten(self.run(m::SET_REAL, |s| s.op_set_real(vrs, values)))
+    }
+
+    pub(crate) fn op_set_real(&mut self, vrs: &[u32], values: &[f64]) -> Op<Status> {
+        let name = m::SET_REAL.name;
+        self.same_len(name, vrs.len(), values.len())?;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.settable(name, VarType::Real, vr)?;
+            if let Err(e) = checks::check_real(v, x) {
+                return self.fail(name, e);
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.known(VarType::Real, vr);
+            self.trace(|| format!("{name}: {} = {x}", v.name));
+            if let Err(e) = self.model.set_real(vr, x) {
+                return self.fail(name, format!("{} = {x}: {e}", v.name));
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2SetInteger` (checked like [`Instance::set_real`]).
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        flatten(self.run(m::SET_INTEGER, |s| s.op_set_integer(vrs, values)))
+    }
+
+    pub(crate) fn op_set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Op<Status> {
+        let name = m::SET_INTEGER.name;
+        self.same_len(name, vrs.len(), values.len())?;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.settable(name, VarType::Integer, vr)?;
+            if let Err(e) = checks::check_integer(v, x) {
+                return self.fail(name, e);
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.known(VarType::Integer, vr);
+            self.trace(|| format!("{name}: {} = {x}", v.name));
+            if let Err(e) = self.model.set_integer(vr, x) {
+                return self.fail(name, format!("{} = {x}: {e}", v.name));
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2SetBoolean`.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
+        flatten(self.run(m::SET_BOOLEAN, |s| s.op_set_boolean(vrs, values)))
+    }
+
+    pub(crate) fn op_set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Op<Status> {
+        let name = m::SET_BOOLEAN.name;
+        self.same_len(name, vrs.len(), values.len())?;
+        for &vr in vrs {
+            self.settable(name, VarType::Boolean, vr)?;
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.known(VarType::Boolean, vr);
+            self.trace(|| format!("{name}: {} = {x}", v.name));
+            if let Err(e) = self.model.set_boolean(vr, x) {
+                return self.fail(name, format!("{} = {x}: {e}", v.name));
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2SetString`.
+    pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Status {
+        flatten(self.run(m::SET_STRING, |s| s.op_set_string(vrs, values)))
+    }
+
+    pub(crate) fn op_set_string(&mut self, vrs: &[u32], values: &[&str]) -> Op<Status> {
+        let name = m::SET_STRING.name;
+        self.same_len(name, vrs.len(), values.len())?;
+        for &vr in vrs {
+            self.settable(name, VarType::String, vr)?;
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.known(VarType::String, vr);
+            self.trace(|| format!("{name}: {} = {x:?}", v.name));
+            if let Err(e) = self.model.set_string(vr, x) {
+                return self.fail(name, format!("{} = {x:?}: {e}", v.name));
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    /// Checks `vrs` for the setters without setting anything (for the boundary, which must
+    /// name the variable when a C value is unusable).
+    pub(crate) fn check_settable(&mut self, func: &str, ty: VarType, vrs: &[u32]) -> Op<()> {
+        for &vr in vrs {
+            self.settable(func, ty, vr)?;
+        }
+        Ok(())
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // FMU states
+
+    /// A copy of the current state.
+    pub(crate) fn snapshot(&self) -> FmuState<M> {
+        FmuState {
+            model: self.model.clone(),
+            clock: self.clock.clone(),
+            machine: self.machine,
+        }
+    }
+
+    /// `fmi2GetFMUstate`, returning the state by value.
+    pub fn get_fmu_state(&mut self) -> Result<FmuState<M>, Status> {
+        self.run(m::GET_FMU_STATE, |s| Ok(s.snapshot()))
+    }
+
+    /// `fmi2SetFMUstate`: restores model, clock and state machine state.
+    pub fn set_fmu_state(&mut self, state: &FmuState<M>) -> Status {
+        flatten(self.run(m::SET_FMU_STATE, |s| s.op_restore(state)))
+    }
+
+    pub(crate) fn op_restore(&mut self, state: &FmuState<M>) -> Op<Status> {
+        self.model = state.model.clone();
+        self.clock = state.clock.clone();
+        self.machine = state.machine;
+        self.trace(|| {
+            format!(
+                "{}: restored state {} at t = {}",
+                m::SET_FMU_STATE.name,
+                state.machine.name(),
+                state.clock.time
+            )
+        });
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2SerializeFMUstate` (the byte format is described in [`crate::state_bytes`]).
+    pub fn serialize_fmu_state(&mut self, state: &FmuState<M>) -> Result<Vec<u8>, Status> {
+        self.run(m::SERIALIZE_FMU_STATE, |_| Ok(state_bytes::encode(state)))
+    }
+
+    /// `fmi2DeSerializeFMUstate`: refuses (`fmi2Error`, logged, nothing but the state machine
+    /// changed) any bytes not made by [`Instance::serialize_fmu_state`] of this model.
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState<M>, Status> {
+        self.run(m::DESERIALIZE_FMU_STATE, |s| s.op_deserialize(bytes))
+    }
+
+    pub(crate) fn op_deserialize(&mut self, bytes: &[u8]) -> Op<FmuState<M>> {
+        match state_bytes::decode(&self.model, bytes) {
+            Ok(state) => Ok(state),
+            Err(e) => self.fail(
+                m::DESERIALIZE_FMU_STATE.name,
+                format!("refused {} bytes: {e}", bytes.len()),
+            ),
+        }
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Derivatives
+
+    /// `fmi2GetDirectionalDerivative` by finite differences on clones of the model (see
+    /// [`crate::directional`]). Unknowns: Real outputs, calculated parameters or locals.
+    /// Knowns: Real inputs and tunable parameters, in `initializationMode` also fixed
+    /// parameters.
+    pub fn get_directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Status {
+        flatten(self.run(m::GET_DIRECTIONAL_DERIVATIVE, |s| {
+            s.op_directional(unknowns, knowns, dv_known, dv_unknown)
+        }))
+    }
+
+    pub(crate) fn op_directional(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Op<Status> {
+        let name = m::GET_DIRECTIONAL_DERIVATIVE.name;
+        self.same_len(name, knowns.len(), dv_known.len())?;
+        self.same_len(name, unknowns.len(), dv_unknown.len())?;
+        let mut u_vars = Vec::with_capacity(unknowns.len());
+        for &vr in unknowns {
+            let v = match self.index.find(VarType::Real, vr) {
+                Ok(v) => v,
+                Err(e) => return self.fail(name, format!("vUnknown_ref: {e}")),
+            };
+            if !matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter | Causality::Local
+            ) {
+                return self.fail(
+                    name,
+                    format!(
+                        "vUnknown_ref: {} is not an output, calculated parameter or local",
+                        checks::describe(v)
+                    ),
+                );
+            }
+            u_vars.push(v);
+        }
+        let mut k_vars = Vec::with_capacity(knowns.len());
+        let init = self.machine == MachineState::InitializationMode;
+        for (&vr, &dv) in knowns.iter().zip(dv_known) {
+            let v = match self.index.find(VarType::Real, vr) {
+                Ok(v) => v,
+                Err(e) => return self.fail(name, format!("vKnown_ref: {e}")),
+            };
+            let ok = match v.causality {
+                Causality::Input => true,
+                Causality::Parameter => v.variability == Variability::Tunable || init,
+                _ => false,
+            };
+            if !ok {
+                return self.fail(
+                    name,
+                    format!(
+                        "vKnown_ref: {} is not an input or a tunable parameter (fixed \
+                         parameters only in initializationMode)",
+                        checks::describe(v)
+                    ),
+                );
+            }
+            if !dv.is_finite() {
+                return self.fail(
+                    name,
+                    format!("dvKnown for {} = {dv} is not a finite number", v.name),
+                );
+            }
+            k_vars.push(v);
+        }
+        match directional::directional_derivative(&self.model, &u_vars, &k_vars, dv_known, dv_unknown)
+        {
+            Ok(()) => Ok(Status::Ok),
+            Err(e) => self.fail(name, e),
+        }
+    }
+
+    /// `fmi2SetRealInputDerivatives`: forwards each `(vr, order, value)` to the model after
+    /// checking that `vr` is a Real input, `order >= 1` and `value` finite.
+    pub fn set_real_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Status {
+        flatten(self.run(m::SET_REAL_INPUT_DERIVATIVES, |s| {
+            s.op_set_input_derivatives(vrs, orders, values)
+        }))
+    }
+
+    pub(crate) fn op_set_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Op<Status> {
+        let name = m::SET_REAL_INPUT_DERIVATIVES.name;
+        self.same_len(name, vrs.len(), orders.len())?;
+        self.same_len(name, vrs.len(), values.len())?;
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
+            let v = self.derivative_var(name, vr, order, Causality::Input)?;
+            if !x.is_finite() {
+                return self.fail(
+                    name,
+                    format!("derivative of order {order} of {} = {x} is not a finite number", v.name),
+                );
+            }
+        }
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
+            let v = self.known(VarType::Real, vr);
+            if let Err(e) = self.model.set_real_input_derivative(vr, order, x) {
+                return self.fail(name, format!("{} (order {order}) = {x}: {e}", v.name));
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2GetRealOutputDerivatives`: asks the model for each `(vr, order)` after checking that
+    /// `vr` is a Real output and `order >= 1`.
+    pub fn get_real_output_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &mut [f64]) -> Status {
+        flatten(self.run(m::GET_REAL_OUTPUT_DERIVATIVES, |s| {
+            s.op_get_output_derivatives(vrs, orders, values)
+        }))
+    }
+
+    pub(crate) fn op_get_output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &mut [f64],
+    ) -> Op<Status> {
+        let name = m::GET_REAL_OUTPUT_DERIVATIVES.name;
+        self.same_len(name, vrs.len(), orders.len())?;
+        self.same_len(name, vrs.len(), values.len())?;
+        for (&vr, &order) in vrs.iter().zip(orders) {
+            self.derivative_var(name, vr, order, Causality::Output)?;
+        }
+        for ((&vr, &order), out) in vrs.iter().zip(orders).zip(values.iter_mut()) {
+            match self.model.get_real_output_derivative(vr, order) {
+                Ok(x) => *out = x,
+                Err(e) => {
+                    let v = self.known(VarType::Real, vr);
+                    return self.fail(name, format!("{} (order {order}): {e}", v.name));
+                }
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    fn derivative_var(
+        &mut self,
+        func: &str,
+        vr: u32,
+        order: i32,
+        causality: Causality,
+    ) -> Op<&'static VarInfo> {
+        let v = match self.index.find(VarType::Real, vr) {
+            Ok(v) => v,
+            Err(e) => return self.fail(func, e),
+        };
+        if v.causality != causality {
+            return self.fail(
+                func,
+                format!(
+                    "{} is not a Real {}",
+                    checks::describe(v),
+                    checks::causality_name(causality)
+                ),
+            );
+        }
+        if order < 1 {
+            return self.fail(
+                func,
+                format!("order {order} for {} is not >= 1", v.name),
+            );
+        }
+        Ok(v)
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Co-Simulation
+
+    /// `fmi2DoStep` (see the module documentation for the time tolerance).
+    /// `noSetFMUStatePriorToCurrentPoint` is accepted and ignored: every state stays
+    /// restorable.
+    pub fn do_step(&mut self, t: f64, h: f64, no_set_fmu_state_prior: bool) -> Status {
+        flatten(self.run(m::DO_STEP, |s| s.op_do_step(t, h, no_set_fmu_state_prior)))
+    }
+
+    pub(crate) fn op_do_step(&mut self, t: f64, h: f64, no_set_prior: bool) -> Op<Status> {
+        let name = m::DO_STEP.name;
+        if !t.is_finite() {
+            return self.fail(name, format!("currentCommunicationPoint = {t} is not a finite number"));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return self.fail(
+                name,
+                format!("communicationStepSize = {h} is not a finite positive number"),
+            );
+        }
+        let now = self.clock.time;
+        let tol = time_tolerance(now);
+        if (t - now).abs() > tol {
+            return self.fail(
+                name,
+                format!(
+                    "currentCommunicationPoint = {t} does not match the time of the instance, \
+                     {now} (tolerance {tol:e})"
+                ),
+            );
+        }
+        let end = t + h;
+        if let Some(stop) = self.clock.stop_time
+            && end > stop + time_tolerance(stop)
+        {
+            return self.fail(
+                name,
+                format!("the step from {t} by {h} ends at {end}, after stopTime = {stop}"),
+            );
+        }
+        self.trace(|| {
+            format!("{name}: t = {t}, h = {h}, noSetFMUStatePriorToCurrentPoint = {no_set_prior}")
+        });
+        match self.ctx_call(|model, ctx| model.do_step(t, h, ctx)) {
+            Ok(()) => {
+                self.clock.time = end;
+                self.clock.last_successful_time = end;
+                self.clock.last_step = Status::Ok;
+                Ok(Status::Ok)
+            }
+            Err(e) => {
+                let status = self.model_failure(name, e, true);
+                if status == Status::Discard {
+                    self.clock.time = t;
+                    self.clock.last_successful_time = t;
+                    self.clock.last_step = Status::Discard;
+                    self.machine = MachineState::StepFailed;
+                    Ok(Status::Discard)
+                } else {
+                    Err(status)
+                }
+            }
+        }
+    }
+
+    /// `fmi2CancelStep`: always `fmi2Error`, as no step is ever in progress (steps are
+    /// synchronous).
+    pub fn cancel_step(&mut self) -> Status {
+        let result: Op<Status> = if self.machine == MachineState::Fatal {
+            self.fail(m::CANCEL_STEP.name, "not allowed in state fatal")
+        } else {
+            self.fail(
+                m::CANCEL_STEP.name,
+                "there is no asynchronous step to cancel: fmi2DoStep always completes before \
+                 it returns",
+            )
+        };
+        if let Err(s) = result {
+            self.settle(s);
+        }
+        flatten(result)
+    }
+
+    /// `fmi2GetStatus`: for `fmi2DoStepStatus` the status of the last completed
+    /// `fmi2DoStep` (`fmi2OK`, or `fmi2Discard` in `stepFailed`); `fmi2Discard` for other kinds
+    /// (there is never a pending step).
+    pub fn get_status(&mut self, kind: sys::fmi2StatusKind) -> Result<Status, Status> {
+        self.run(m::GET_STATUS, |s| s.op_get_status(kind))
+    }
+
+    pub(crate) fn op_get_status(&mut self, kind: sys::fmi2StatusKind) -> Op<Status> {
+        match kind {
+            sys::fmi2StatusKind_fmi2DoStepStatus => Ok(self.clock.last_step),
+            _ => self.status_not_available(m::GET_STATUS.name, kind),
+        }
+    }
+
+    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`; `fmi2Discard` for other kinds.
+    pub fn get_real_status(&mut self, kind: sys::fmi2StatusKind) -> Result<f64, Status> {
+        self.run(m::GET_REAL_STATUS, |s| s.op_get_real_status(kind))
+    }
+
+    pub(crate) fn op_get_real_status(&mut self, kind: sys::fmi2StatusKind) -> Op<f64> {
+        match kind {
+            sys::fmi2StatusKind_fmi2LastSuccessfulTime => Ok(self.clock.last_successful_time),
+            _ => self.status_not_available(m::GET_REAL_STATUS.name, kind),
+        }
+    }
+
+    /// `fmi2GetIntegerStatus`: FMI 2.0 defines no Integer status, always `fmi2Discard`.
+    pub fn get_integer_status(&mut self, kind: sys::fmi2StatusKind) -> Result<i32, Status> {
+        self.run(m::GET_INTEGER_STATUS, |s| s.op_get_integer_status(kind))
+    }
+
+    pub(crate) fn op_get_integer_status(&mut self, kind: sys::fmi2StatusKind) -> Op<i32> {
+        self.status_not_available(m::GET_INTEGER_STATUS.name, kind)
+    }
+
+    /// `fmi2GetBooleanStatus`: `fmi2Terminated` is always false (the model never asks to end
+    /// the simulation); `fmi2Discard` for other kinds.
+    pub fn get_boolean_status(&mut self, kind: sys::fmi2StatusKind) -> Result<bool, Status> {
+        self.run(m::GET_BOOLEAN_STATUS, |s| s.op_get_boolean_status(kind))
+    }
+
+    pub(crate) fn op_get_boolean_status(&mut self, kind: sys::fmi2StatusKind) -> Op<bool> {
+        match kind {
+            sys::fmi2StatusKind_fmi2Terminated => Ok(false),
+            _ => self.status_not_available(m::GET_BOOLEAN_STATUS.name, kind),
+        }
+    }
+
+    /// `fmi2GetStringStatus`: `fmi2PendingStatus` only exists while a step is pending, which
+    /// never happens: always `fmi2Discard`.
+    pub fn get_string_status(&mut self, kind: sys::fmi2StatusKind) -> Result<(), Status> {
+        self.run(m::GET_STRING_STATUS, |s| s.op_get_string_status(kind))
+    }
+
+    pub(crate) fn op_get_string_status(&mut self, kind: sys::fmi2StatusKind) -> Op<()> {
+        self.status_not_available(m::GET_STRING_STATUS.name, kind)
+    }
+
+    fn status_not_available<T>(&mut self, func: &str, kind: sys::fmi2StatusKind) -> Op<T> {
+        let kind_name = match kind {
+            sys::fmi2StatusKind_fmi2DoStepStatus => "fmi2DoStepStatus",
+            sys::fmi2StatusKind_fmi2PendingStatus => "fmi2PendingStatus",
+            sys::fmi2StatusKind_fmi2LastSuccessfulTime => "fmi2LastSuccessfulTime",
+            sys::fmi2StatusKind_fmi2Terminated => "fmi2Terminated",
+            _ => "an unknown status kind",
+        };
+        self.answer(
+            Status::Discard,
+            func,
+            format!("{kind_name} ({kind}) is not available from this function (no step is ever pending)"),
+        )
+    }
+}
+
+/// The status of an operation that returns only a status.
+fn flatten(result: Op<Status>) -> Status {
+    result.unwrap_or_else(|s| s)
+}
