@@ -9,12 +9,11 @@
 //! * [`Rk4`]: fixed-step classical Runge-Kutta, the reference method.
 //!
 //! # Tolerances
-//! The user gives `rtol` ([`Settings::rtol`]); component `i` is weighted by
-//! `w_i = rtol_int * (scale_i + max(|y0_i|, |y1_i|))` with
-//! `rtol_int = 0.1 * rtol^(2/3)` (Hairer & Wanner's proportionality between
-//! the order-3 error estimate and the order-5 solution, which makes the
-//! global error follow `rtol`). So `rtol * scale_i` plays the absolute
-//! tolerance, in the unit of `y_i`.
+//! The user gives `rtol` ([`Settings::rtol`]); the error estimate of a step
+//! is measured in the RMS norm with weights
+//! `w_i = rtol * (scale_i + max(|y0_i|, |y1_i|))`, so `rtol * scale_i` plays
+//! the absolute tolerance, in the unit of `y_i` ([`OdeSystem::scale`]).
+//! Finite-difference Jacobian increments are `sqrt(eps) * max(scale_j, |y_j|)`.
 //!
 //! # Errors and consistency
 //! A failing call returns [`SolverError`] and leaves `y`, `quad` and the warm
@@ -35,7 +34,8 @@
 //! let mut y = [1.0];
 //! let mut q = [0.0; MAX_QUAD];
 //! solver.integrate(&mut Decay, 0.0, &mut y, &mut q, 1e-3).unwrap();
-//! assert!((y[0] - (-10f64).exp()).abs() < 1e-9);
+//! // absolute tolerance is rtol * scale = 1e-6
+//! assert!((y[0] - (-10f64).exp()).abs() < 1e-6);
 //! ```
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]

@@ -18,22 +18,39 @@ impl C64 {
     pub const fn new(re: f64, im: f64) -> Self {
         Self { re, im }
     }
-    /// Product `self * o`.
+    /// The 1-norm `|re| + |im|`, used for pivoting (cheap and adequate).
     #[inline]
-    pub fn mul(self, o: Self) -> Self {
+    pub fn abs1(self) -> f64 {
+        self.re.abs() + self.im.abs()
+    }
+}
+
+impl std::ops::Mul for C64 {
+    type Output = C64;
+    /// Complex product.
+    #[inline]
+    fn mul(self, o: Self) -> Self {
         Self::new(
             self.re * o.re - self.im * o.im,
             self.re * o.im + self.im * o.re,
         )
     }
-    /// Difference `self - o`.
+}
+
+impl std::ops::Sub for C64 {
+    type Output = C64;
+    /// Complex difference.
     #[inline]
-    pub fn sub(self, o: Self) -> Self {
+    fn sub(self, o: Self) -> Self {
         Self::new(self.re - o.re, self.im - o.im)
     }
-    /// Quotient `self / o` (Smith's algorithm, avoids overflow of |o|^2).
+}
+
+impl std::ops::Div for C64 {
+    type Output = C64;
+    /// Complex quotient (Smith's algorithm, avoids overflow of `|o|^2`).
     #[inline]
-    pub fn div(self, o: Self) -> Self {
+    fn div(self, o: Self) -> Self {
         if o.re.abs() >= o.im.abs() {
             let r = o.im / o.re;
             let d = o.re + o.im * r;
@@ -43,11 +60,6 @@ impl C64 {
             let d = o.re * r + o.im;
             Self::new((self.re * r + self.im) / d, (self.im * r - self.re) / d)
         }
-    }
-    /// The 1-norm `|re| + |im|`, used for pivoting (cheap and adequate).
-    #[inline]
-    pub fn abs1(self) -> f64 {
-        self.re.abs() + self.im.abs()
     }
 }
 
@@ -150,11 +162,11 @@ pub fn lu_complex<const N: usize>(
         let (top, bottom) = a.split_at_mut(k + 1);
         let rowk = &top[k];
         for row in bottom.iter_mut() {
-            let m = row[k].div(pivot);
+            let m = row[k] / pivot;
             row[k] = m;
             if m.re != 0.0 || m.im != 0.0 {
                 for j in k + 1..N {
-                    row[j] = row[j].sub(m.mul(rowk[j]));
+                    row[j] = row[j] - m * rowk[j];
                 }
             }
         }
@@ -180,7 +192,7 @@ pub fn solve_complex<const N: usize>(
     for i in 1..N {
         let mut s = C64::new(re[i], im[i]);
         for j in 0..i {
-            s = s.sub(lu[i][j].mul(C64::new(re[j], im[j])));
+            s = s - lu[i][j] * C64::new(re[j], im[j]);
         }
         re[i] = s.re;
         im[i] = s.im;
@@ -188,9 +200,9 @@ pub fn solve_complex<const N: usize>(
     for i in (0..N).rev() {
         let mut s = C64::new(re[i], im[i]);
         for j in i + 1..N {
-            s = s.sub(lu[i][j].mul(C64::new(re[j], im[j])));
+            s = s - lu[i][j] * C64::new(re[j], im[j]);
         }
-        let x = s.div(lu[i][i]);
+        let x = s / lu[i][i];
         re[i] = x.re;
         im[i] = x.im;
     }
@@ -252,13 +264,17 @@ mod tests {
             [C64::new(2.0, -1.0), C64::new(0.5, 0.0), C64::new(0.0, 1.0)],
             [C64::new(1.0, 1.0), C64::new(-1.0, 0.0), C64::new(4.0, 4.0)],
         ];
-        let x = [C64::new(1.0, -1.0), C64::new(0.0, 2.0), C64::new(-3.0, 0.25)];
+        let x = [
+            C64::new(1.0, -1.0),
+            C64::new(0.0, 2.0),
+            C64::new(-3.0, 0.25),
+        ];
         let mut re = [0.0; 3];
         let mut im = [0.0; 3];
         for i in 0..3 {
             let mut s = C64::default();
             for j in 0..3 {
-                let p = a[i][j].mul(x[j]);
+                let p = a[i][j] * x[j];
                 s = C64::new(s.re + p.re, s.im + p.im);
             }
             re[i] = s.re;

@@ -118,11 +118,12 @@ fn all_finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-/// Internal tolerance of the order-3 error estimate for a user `rtol`
-/// (Hairer & Wanner's proportionality `0.1 rtol^(2/3)`, so that the global
-/// error of the order-5 solution tracks `rtol`).
+/// Tolerance used for the error estimate and Newton weights for a user
+/// `rtol`. The identity: RADAU5's `0.1 rtol^(2/3)` transformation was measured
+/// to let errors at communication points reach ~10 rtol on the stiff linear
+/// bench (DESIGN.md), so the plain value is used.
 pub(crate) fn internal_rtol(rtol: f64) -> f64 {
-    0.1 * rtol.powf(2.0 / 3.0)
+    rtol
 }
 
 /// Evaluates the Newton-form cubic `cont` at `theta` (unit-interval time).
@@ -247,7 +248,10 @@ impl<const N: usize> Radau5<N> {
         for i in 0..N {
             sc[i] = rtol * (scale[i] + y0[i].abs());
         }
-        let kappa = (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt()));
+        // Newton stops when the predicted remaining error is below kappa
+        // times the tolerance (0.03 measured cheaper than RADAU5's
+        // min(0.03, sqrt(rtol)) at equal accuracy, DESIGN.md)
+        let kappa = (10.0 * f64::EPSILON / rtol).max(0.03);
 
         // starting values: extrapolated collocation polynomial or zero
         let w_ = &self.warm;
@@ -295,7 +299,9 @@ impl<const N: usize> Radau5<N> {
             let mut r2 = [0.0; N];
             let mut r3 = [0.0; N];
             for i in 0..N {
-                let tf = |s: usize| k.ti[s][0] * fs[0][i] + k.ti[s][1] * fs[1][i] + k.ti[s][2] * fs[2][i];
+                let tf = |s: usize| {
+                    k.ti[s][0] * fs[0][i] + k.ti[s][1] * fs[1][i] + k.ti[s][2] * fs[2][i]
+                };
                 r1[i] = tf(0) - k.gamma / h * w[0][i];
                 r2[i] = tf(1) - (k.alpha * w[1][i] - k.beta * w[2][i]) / h;
                 r3[i] = tf(2) - (k.beta * w[1][i] + k.alpha * w[2][i]) / h;
@@ -313,7 +319,11 @@ impl<const N: usize> Radau5<N> {
             }
             if newt >= 1 {
                 let thq = dyno / dyn_old;
-                theta = if newt == 1 { thq } else { (thq * thq_old).sqrt() };
+                theta = if newt == 1 {
+                    thq
+                } else {
+                    (thq * thq_old).sqrt()
+                };
                 thq_old = thq;
                 if theta < 0.99 {
                     faccon = theta / (1.0 - theta);
@@ -502,14 +512,19 @@ impl<const N: usize> Radau5<N> {
                     last_rejected = true;
                 }
                 Attempt::Done { err, newt } => {
-                    let fac = SAFETY.min(SAFETY * f64::from(2 * st.max_newton_iters + 1) / f64::from(2 * st.max_newton_iters + newt));
+                    let fac = SAFETY.min(
+                        SAFETY * f64::from(2 * st.max_newton_iters + 1)
+                            / f64::from(2 * st.max_newton_iters + newt),
+                    );
                     let ratio = err.powf(0.25) / fac; // h / h_new
                     let mut quot = ratio.clamp(1.0 / FAC_INC, FAC_DEC);
                     if err < 1.0 {
                         failures = 0;
                         self.stats.accepted += 1;
                         if self.warm.have_hist {
-                            let fgus = (self.warm.h_acc / h) * (err * err / self.warm.err_acc).powf(0.25) / SAFETY;
+                            let fgus = (self.warm.h_acc / h)
+                                * (err * err / self.warm.err_acc).powf(0.25)
+                                / SAFETY;
                             quot = quot.max(fgus.clamp(1.0 / FAC_INC, FAC_DEC));
                         }
                         self.warm.h_acc = h;
@@ -669,7 +684,7 @@ impl<const N: usize> Radau5<N> {
         let d1 = wrms(f0, &w) * rtol; // ~ relative rate of change, 1/time
         let mut h = if d1 > 0.0 { 0.01 / d1 } else { dt };
         h = h.min(dt).min(self.settings.h_max);
-        if !(h > 0.0) { dt } else { h }
+        if h > 0.0 && h.is_finite() { h } else { dt }
     }
 }
 
@@ -828,7 +843,7 @@ pub(crate) fn check_args<const N: usize>(
     if !(st.rtol > 0.0 && st.rtol < 1.0) {
         return Err(SolverError::InvalidInput("rtol must be in (0, 1)"));
     }
-    if !(st.h_max > 0.0) {
+    if st.h_max.is_nan() || st.h_max <= 0.0 {
         return Err(SolverError::InvalidInput("h_max must be > 0"));
     }
     Ok(())

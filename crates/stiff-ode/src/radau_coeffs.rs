@@ -202,9 +202,17 @@ mod tests {
         // d = (-(13 + 7 sqrt6)/3, (-13 + 7 sqrt6)/3, -1/3)
         let k = RadauCoeffs::new();
         let s6 = 6f64.sqrt();
-        let d = [-(13.0 + 7.0 * s6) / 3.0, (-13.0 + 7.0 * s6) / 3.0, -1.0 / 3.0];
+        let d = [
+            -(13.0 + 7.0 * s6) / 3.0,
+            (-13.0 + 7.0 * s6) / 3.0,
+            -1.0 / 3.0,
+        ];
         for i in 0..3 {
-            assert!((k.e[i] * k.gamma - d[i]).abs() < 1e-11, "{i}: {}", k.e[i] * k.gamma);
+            assert!(
+                (k.e[i] * k.gamma - d[i]).abs() < 1e-11,
+                "{i}: {}",
+                k.e[i] * k.gamma
+            );
         }
     }
 }

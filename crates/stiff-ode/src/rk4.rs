@@ -178,7 +178,8 @@ impl<const N: usize> Rk4<N> {
             }
             self.stats.accepted += 1;
             let (y0c, f0c, y1c, f1c) = (*y, f0, y1, f1);
-            let dense = |tt: f64, out: &mut [f64; N]| hermite(t, h, &y0c, &f0c, &y1c, &f1c, tt, out);
+            let dense =
+                |tt: f64, out: &mut [f64; N]| hermite(t, h, &y0c, &f0c, &y1c, &f1c, tt, out);
             if let Some(loc) = events.check(sys, t, t_new, &y1, dense, st.event_time_rtol) {
                 quad_on_dense(sys, nq, t, loc.t - t, dense, quad);
                 let stop = counter.handle(sys, &loc, y, &st)?;
@@ -224,7 +225,9 @@ impl<const N: usize> Integrator<N> for Rk4<N> {
     ) -> Result<StepReport, SolverError> {
         check_args(t0, y, t_end, &self.settings)?;
         if !(self.h > 0.0 && self.h.is_finite()) {
-            return Err(SolverError::InvalidInput("RK4 step size must be finite and > 0"));
+            return Err(SolverError::InvalidInput(
+                "RK4 step size must be finite and > 0",
+            ));
         }
         let mut rep = StepReport {
             t: t0,

@@ -29,11 +29,10 @@ pub trait OdeSystem<const N: usize> {
 
     /// Nominal magnitude of each state component (`> 0`, same unit as `y_i`).
     ///
-    /// Error weights are `w_i = rtol_int * (scale_i + |y_i|)` where `rtol_int`
-    /// is the internal tolerance derived from [`Settings::rtol`](crate::Settings)
-    /// (see the crate docs), so `scale_i * rtol` acts as the absolute
-    /// tolerance. Finite-difference Jacobian increments are
-    /// `sqrt(eps) * max(scale_j, |y_j|)`.
+    /// Error weights are `w_i = rtol * (scale_i + |y_i|)` with `rtol` from
+    /// [`Settings::rtol`](crate::Settings), so `scale_i * rtol` acts as the
+    /// absolute tolerance. Finite-difference Jacobian increments are
+    /// `sqrt(eps) * max(scale_j, |y_j|)`. Called once per `integrate` call.
     fn scale(&self) -> [f64; N];
 
     /// Optional analytic Jacobian `jac[i][j] = d f_i / d y_j` at `(t, y)`.
@@ -50,9 +49,12 @@ pub trait OdeSystem<const N: usize> {
 
     /// Event functions `g_i(t, y)` for `i < n_events()`, written to `g[i]`
     /// (`g.len() >= n_events()`). An event is a sign change of `g_i` along the
-    /// solution within a step. A `g_i` that is exactly `0` where a step starts
-    /// takes its sign from the first non-zero value after it (so a root is
-    /// never reported twice).
+    /// solution within a step (or `g_i` reaching exactly `0` at a step end). A
+    /// `g_i` that is exactly `0` where a step starts (e.g. the handler put the
+    /// state exactly on the stop) takes its sign from the first non-zero value
+    /// just after it (probed on the dense output at 1e-12, 1e-9, 1e-6, 1e-3 of
+    /// the step), so a root is never reported twice. Evaluated at every step
+    /// end and during root finding; must be cheap and must not panic.
     fn events(&mut self, _t: f64, _y: &[f64; N], _g: &mut [f64]) {}
 
     /// Called at a located event time `t` (`y` is the state there, from the

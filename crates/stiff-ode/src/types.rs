@@ -5,8 +5,10 @@ use std::fmt;
 /// Solver settings. All times are in the system's time unit (seconds).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
-    /// Relative tolerance (default `1e-6`). The absolute tolerance of
-    /// component `i` is `rtol * scale_i` (see [`OdeSystem::scale`](crate::OdeSystem::scale)).
+    /// Relative tolerance (default `1e-6`): the local error estimate of each
+    /// step must satisfy `RMS(err_i / (rtol * (scale_i + |y_i|))) < 1`, so
+    /// `rtol * scale_i` is the absolute tolerance of component `i` (see
+    /// [`OdeSystem::scale`](crate::OdeSystem::scale)).
     /// Ignored by the fixed-step RK4 except for the quiescent test.
     pub rtol: f64,
     /// Largest step size (default `f64::INFINITY`).
@@ -23,9 +25,12 @@ pub struct Settings {
     /// Maximum simplified-Newton iterations per step (default `7`).
     pub max_newton_iters: u32,
     /// Jacobian reuse threshold: after an accepted step the Jacobian is kept
-    /// if the last Newton contraction factor was `<= jac_reuse_theta`
-    /// (default `0.1`; `0.0` = recompute after every step, as RADAU5's
-    /// default `0.001` almost does).
+    /// (for the next steps and the next `integrate` calls) if the last Newton
+    /// contraction factor was `<= jac_reuse_theta`, else it is recomputed at
+    /// the next step start (default `0.001`, RADAU5's value; measured best on
+    /// Van der Pol and Robertson with FD Jacobians, see DESIGN.md). On
+    /// (nearly) linear problems the contraction stays ~0 and J is never
+    /// recomputed; raise it (e.g. `0.1`) if Jacobians are expensive.
     pub jac_reuse_theta: f64,
     /// Quiescent fast path threshold (default `1e-2`): if the system is time
     /// invariant and the weighted RMS norm of `(t_end - t0) * f(t0, y0)` with
@@ -50,7 +55,7 @@ impl Default for Settings {
             h_init: 0.0,
             max_steps: 100_000,
             max_newton_iters: 7,
-            jac_reuse_theta: 0.1,
+            jac_reuse_theta: 0.001,
             quiescent_threshold: 1e-2,
             max_events_per_call: 1000,
             max_events_same_time: 50,

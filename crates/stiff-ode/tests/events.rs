@@ -10,17 +10,29 @@ fn check_wall<I: Integrator<2>>(mut s: I, label: &str, tol_t: f64) {
     let rep = s.integrate(&mut sys, 0.0, &mut y, &mut q, 3.0).unwrap();
     let st = *s.stats();
     println!("{label}: {:?} {st:?} y {y:?}", sys.log);
-    assert_eq!(rep.events, 2, "{label}: impact and release only (no chatter)");
+    assert_eq!(
+        rep.events, 2,
+        "{label}: impact and release only (no chatter)"
+    );
     assert_eq!(sys.log.len(), 2);
     let (t1, r1) = sys.log[0];
     let (t2, r2) = sys.log[1];
     assert!(r1 && !r2, "{label}: rest after impact, free after release");
     let (e1, e2) = (Wall::t_impact(), Wall::t_release());
-    println!("{label}: impact err {:e}, release err {:e}", t1 - e1, t2 - e2);
+    println!(
+        "{label}: impact err {:e}, release err {:e}",
+        t1 - e1,
+        t2 - e2
+    );
     assert!((t1 - e1).abs() < tol_t, "{label}: impact {t1} vs {e1}");
     assert!((t2 - e2).abs() < tol_t, "{label}: release {t2} vs {e2}");
     // quadrature of v must equal the displacement (handlers do not move x)
-    assert!((q[0] - y[0]).abs() < 1e-8, "{label}: int v dt = {} vs x = {}", q[0], y[0]);
+    assert!(
+        (q[0] - y[0]).abs() < 1e-8,
+        "{label}: int v dt = {} vs x = {}",
+        q[0],
+        y[0]
+    );
     assert!(y[0] < XW);
 }
 
@@ -43,7 +55,10 @@ fn radau_wall_events_cheap_at_default_tolerance() {
     println!("{:?} {:?}", sys.log, s.stats());
     assert_eq!(sys.log.len(), 2);
     assert!((sys.log[0].0 - Wall::t_impact()).abs() < 1e-5);
-    assert!((sys.log[1].0 - Wall::t_release()).abs() < 1e-9, "rest phase is exact");
+    assert!(
+        (sys.log[1].0 - Wall::t_release()).abs() < 1e-9,
+        "rest phase is exact"
+    );
     assert!(s.stats().accepted < 150, "{:?}", s.stats());
 }
 
@@ -77,7 +92,10 @@ fn bouncing_ball_bounces_located_exactly() {
     // free fall is a quadratic, which the collocation polynomial reproduces,
     // so bounce times follow the analytic geometric series
     let mut s = Radau5::<2>::new(Settings::default());
-    let mut sys = Ball { e: 0.5, log: Vec::new() };
+    let mut sys = Ball {
+        e: 0.5,
+        log: Vec::new(),
+    };
     let mut y = [1.0, 0.0];
     let mut q = [0.0; MAX_QUAD];
     s.integrate(&mut sys, 0.0, &mut y, &mut q, 1.3545).unwrap();
@@ -92,7 +110,11 @@ fn bouncing_ball_bounces_located_exactly() {
         t_exact += 2.0 * v / g;
     }
     // O(1) steps per event
-    assert!(s.stats().steps <= 3 * sys.log.len() as u64 + 10, "{:?}", s.stats());
+    assert!(
+        s.stats().steps <= 3 * sys.log.len() as u64 + 10,
+        "{:?}",
+        s.stats()
+    );
     // the Zeno point is at 3 sqrt(2/g) = 1.3546: crossing it is an error that
     // leaves the state and the warm state alone (y13 = state at 1.3545)
     let y13 = y;
@@ -101,7 +123,10 @@ fn bouncing_ball_bounces_located_exactly() {
     let r = s.integrate(&mut sys, 1.3545, &mut y, &mut q, 1.5);
     println!("{r:?}");
     assert!(
-        matches!(r, Err(SolverError::ZenoEvents { .. } | SolverError::TooManyEvents { .. })),
+        matches!(
+            r,
+            Err(SolverError::ZenoEvents { .. } | SolverError::TooManyEvents { .. })
+        ),
         "{r:?}"
     );
     assert_eq!(y, y13);
@@ -132,10 +157,16 @@ fn chattering_relay_is_an_error_and_leaves_state() {
         };
         println!("{r:?}");
         assert!(
-            matches!(r, Err(SolverError::ZenoEvents { .. } | SolverError::TooManyEvents { .. })),
+            matches!(
+                r,
+                Err(SolverError::ZenoEvents { .. } | SolverError::TooManyEvents { .. })
+            ),
             "{r:?}"
         );
-        assert!((y[0] - 0.4).abs() < 1e-12, "state must be left at t0: {y:?}");
+        assert!(
+            (y[0] - 0.4).abs() < 1e-12,
+            "state must be left at t0: {y:?}"
+        );
         assert_eq!(before, after, "warm state must be left at t0");
     }
 }
@@ -164,17 +195,20 @@ impl OdeSystem<1> for StopAt {
 
 #[test]
 fn stop_action_returns_at_event() {
-    for mut s in [
-        Box::new(Radau5::<1>::new(Settings::default())) as Box<Radau5<1>>,
-    ] {
+    {
+        let mut s = Radau5::<1>::new(Settings::default());
         let mut y = [0.0];
         let mut q = [0.0; MAX_QUAD];
-        let rep = s.integrate(&mut StopAt(0.3), 0.0, &mut y, &mut q, 1.0).unwrap();
+        let rep = s
+            .integrate(&mut StopAt(0.3), 0.0, &mut y, &mut q, 1.0)
+            .unwrap();
         assert_eq!(rep.stopped_by_event, Some(1));
         assert!((rep.t - 0.3).abs() < 1e-12, "{}", rep.t);
         assert!((y[0] - 0.3).abs() < 1e-12);
         // continuing from there does not re-fire the same root
-        let rep = s.integrate(&mut StopAt(0.3), rep.t, &mut y, &mut q, 1.0).unwrap();
+        let rep = s
+            .integrate(&mut StopAt(0.3), rep.t, &mut y, &mut q, 1.0)
+            .unwrap();
         assert_eq!(rep.stopped_by_event, None);
         assert_eq!(rep.events, 0);
         assert!((y[0] - 1.0).abs() < 1e-12);
@@ -182,7 +216,9 @@ fn stop_action_returns_at_event() {
     let mut r = Rk4::<1>::new(0.07, Settings::default());
     let mut y = [0.0];
     let mut q = [0.0; MAX_QUAD];
-    let rep = r.integrate(&mut StopAt(0.3), 0.0, &mut y, &mut q, 1.0).unwrap();
+    let rep = r
+        .integrate(&mut StopAt(0.3), 0.0, &mut y, &mut q, 1.0)
+        .unwrap();
     assert_eq!(rep.stopped_by_event, Some(1));
     assert!((rep.t - 0.3).abs() < 1e-12);
 }

@@ -36,7 +36,12 @@ fn nan_case<I: Integrator<2>>(mut s: I) {
     println!("{r:?}");
     let e = r.unwrap_err();
     assert!(
-        matches!(e, SolverError::NewtonFailure { .. } | SolverError::NonFinite { .. } | SolverError::StepTooSmall { .. }),
+        matches!(
+            e,
+            SolverError::NewtonFailure { .. }
+                | SolverError::NonFinite { .. }
+                | SolverError::StepTooSmall { .. }
+        ),
         "{e}"
     );
     assert!(!e.to_string().is_empty());
@@ -70,9 +75,14 @@ fn invalid_arguments_are_rejected() {
         Err(SolverError::InvalidInput(_))
     ));
     let mut bad = [f64::NAN, 0.0];
-    assert!(s.integrate(&mut Harmonic, 0.0, &mut bad, &mut q, 0.5).is_err());
+    assert!(
+        s.integrate(&mut Harmonic, 0.0, &mut bad, &mut q, 0.5)
+            .is_err()
+    );
     // empty interval is a no-op
-    let r = s.integrate(&mut Harmonic, 0.5, &mut y, &mut q, 0.5).unwrap();
+    let r = s
+        .integrate(&mut Harmonic, 0.5, &mut y, &mut q, 0.5)
+        .unwrap();
     assert_eq!((r.t, r.steps, y), (0.5, 0, [1.0, 0.0]));
 }
 
@@ -122,19 +132,23 @@ fn save_restore_gives_bit_identical_continuation() {
     let (mut qa, mut qb) = (q, q);
     let mut tt = t;
     for _ in 0..50 {
-        a.integrate(&mut sys, tt, &mut ya, &mut qa, tt + 0.017).unwrap();
-        b.integrate(&mut sys, tt, &mut yb, &mut qb, tt + 0.017).unwrap();
+        a.integrate(&mut sys, tt, &mut ya, &mut qa, tt + 0.017)
+            .unwrap();
+        b.integrate(&mut sys, tt, &mut yb, &mut qb, tt + 0.017)
+            .unwrap();
         tt += 0.017;
         assert_eq!(ya.map(f64::to_bits), yb.map(f64::to_bits), "at t = {tt}");
     }
     // a fresh solver (no warm state) is not bit-identical: the test can fail
     let mut c = Radau5::<2>::new(settings);
     let mut yc = y;
-    c.integrate(&mut sys, t, &mut yc, &mut q, t + 0.017).unwrap();
+    c.integrate(&mut sys, t, &mut yc, &mut q, t + 0.017)
+        .unwrap();
     let mut ya2 = y;
     let mut a2 = Radau5::<2>::new(settings);
     a2.restore_warm(&words).unwrap();
-    a2.integrate(&mut sys, t, &mut ya2, &mut q, t + 0.017).unwrap();
+    a2.integrate(&mut sys, t, &mut ya2, &mut q, t + 0.017)
+        .unwrap();
     assert_ne!(yc.map(f64::to_bits), ya2.map(f64::to_bits));
     // corrupt states are rejected and leave the solver alone
     assert!(b.restore_warm(&words[..words.len() - 1]).is_err());
@@ -174,7 +188,11 @@ fn quiescent_fast_path_costs_one_rhs() {
             assert_eq!(sys.calls - before, 1);
             hold += 1;
         }
-        assert!(sys.calls - before <= 2, "holding steady state cost {}", sys.calls - before);
+        assert!(
+            sys.calls - before <= 2,
+            "holding steady state cost {}",
+            sys.calls - before
+        );
     }
     println!("{:?}", s.stats());
     assert!(hold >= 95, "{hold}");
@@ -182,7 +200,11 @@ fn quiescent_fast_path_costs_one_rhs() {
     // quadrature keeps integrating y[0] on the fast path:
     // int_0^1.1 y0 dt = 1.1 y_eq - y_eq / 500 (relaxation deficit)
     let q_exact = y_eq[0] * (1.1 - 1.0 / 500.0);
-    assert!((q[0] - q_exact).abs() < 1e-6 * q_exact, "{} vs {q_exact}", q[0]);
+    assert!(
+        (q[0] - q_exact).abs() < 1e-6 * q_exact,
+        "{} vs {q_exact}",
+        q[0]
+    );
     // the same system with the fast path disabled does real steps
     s.settings_mut().quiescent_threshold = -1.0;
     let rep = s.integrate(&mut sys, t, &mut y, &mut q, t + 0.01).unwrap();
@@ -197,7 +219,8 @@ fn rk4_has_order_four() {
         let mut s = Rk4::<2>::new(h, Settings::default());
         let mut y = [1.0, 0.0];
         let mut q = [0.0; MAX_QUAD];
-        s.integrate(&mut Harmonic, 0.0, &mut y, &mut q, t_end).unwrap();
+        s.integrate(&mut Harmonic, 0.0, &mut y, &mut q, t_end)
+            .unwrap();
         let err = ((y[0] - t_end.cos()).powi(2) + (y[1] + t_end.sin()).powi(2)).sqrt();
         let qex = t_end / 2.0 + (2.0 * t_end).sin() / 4.0;
         errs.push((err, (q[0] - qex).abs()));
@@ -216,7 +239,9 @@ fn rk4_last_step_hits_t_end() {
     let mut s = Rk4::<2>::new(0.03, Settings::default());
     let mut y = [1.0, 0.0];
     let mut q = [0.0; MAX_QUAD];
-    let rep = s.integrate(&mut Harmonic, 0.0, &mut y, &mut q, 0.1).unwrap();
+    let rep = s
+        .integrate(&mut Harmonic, 0.0, &mut y, &mut q, 0.1)
+        .unwrap();
     assert_eq!(rep.t, 0.1);
     assert_eq!(rep.steps, 4);
     assert!((y[0] - 0.1f64.cos()).abs() < 1e-8);

@@ -34,7 +34,10 @@ const OMEGA: f64 = 2.0 * std::f64::consts::PI * 100.0;
 impl StiffLinear {
     pub fn new() -> Self {
         let det = V[0][0] * V[1][1] - V[0][1] * V[1][0];
-        let vi = [[V[1][1] / det, -V[0][1] / det], [-V[1][0] / det, V[0][0] / det]];
+        let vi = [
+            [V[1][1] / det, -V[0][1] / det],
+            [-V[1][0] / det, V[0][0] / det],
+        ];
         let mut a = [[0.0; 2]; 2];
         for i in 0..2 {
             for j in 0..2 {
@@ -46,7 +49,10 @@ impl StiffLinear {
     pub fn phi(t: f64) -> ([f64; 2], [f64; 2]) {
         (
             [1.0 + 0.5 * (OMEGA * t).sin(), 2.0 - (0.5 * OMEGA * t).cos()],
-            [0.5 * OMEGA * (OMEGA * t).cos(), 0.5 * OMEGA * (0.5 * OMEGA * t).sin()],
+            [
+                0.5 * OMEGA * (OMEGA * t).cos(),
+                0.5 * OMEGA * (0.5 * OMEGA * t).sin(),
+            ],
         )
     }
     pub fn y0() -> [f64; 2] {
@@ -54,11 +60,17 @@ impl StiffLinear {
     }
     pub fn exact(t: f64) -> [f64; 2] {
         let det = V[0][0] * V[1][1] - V[0][1] * V[1][0];
-        let vi = [[V[1][1] / det, -V[0][1] / det], [-V[1][0] / det, V[0][0] / det]];
+        let vi = [
+            [V[1][1] / det, -V[0][1] / det],
+            [-V[1][0] / det, V[0][0] / det],
+        ];
         let (p0, _) = Self::phi(0.0);
         let y0 = Self::y0();
         let d = [y0[0] - p0[0], y0[1] - p0[1]];
-        let c = [vi[0][0] * d[0] + vi[0][1] * d[1], vi[1][0] * d[0] + vi[1][1] * d[1]];
+        let c = [
+            vi[0][0] * d[0] + vi[0][1] * d[1],
+            vi[1][0] * d[0] + vi[1][1] * d[1],
+        ];
         let e = [c[0] * (LAMBDA[0] * t).exp(), c[1] * (LAMBDA[1] * t).exp()];
         let (p, _) = Self::phi(t);
         [
@@ -229,7 +241,7 @@ impl OdeSystem<2> for Ball {
     fn handle_event(&mut self, t: f64, y: &mut [f64; 2], _which: usize) -> EventAction {
         self.log.push(t);
         y[0] = 0.0;
-        y[1] = -self.e * y[1];
+        y[1] *= -self.e;
         EventAction::Continue
     }
 }
