@@ -51,6 +51,9 @@ pub struct Config {
     /// Path of the generic FMI layer crate whose `VarInfo`, `VarType`, `Causality` and
     /// `Variability` the table uses (default `::fmi2_cs`).
     pub fmi_crate: String,
+    /// If set, the XML's `version` attribute must equal it; a build script passes its
+    /// package version (`CARGO_PKG_VERSION`) so that the two cannot drift apart.
+    pub version: Option<String>,
 }
 
 impl Default for Config {
@@ -62,6 +65,7 @@ impl Default for Config {
             outputs: "outputs".into(),
             locals: "locals".into(),
             fmi_crate: "::fmi2_cs".into(),
+            version: None,
         }
     }
 }

@@ -1,0 +1,19 @@
+//! The FMUs of this workspace: one line each. The model identifier, and with it the names of
+//! the archive and of the shared library inside it, comes from each `modelDescription.xml`.
+
+/// One FMU to pack.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FmuSpec {
+    /// Cargo package whose `cdylib` is the FMU's binary.
+    pub package: &'static str,
+    /// Directory of that package relative to the workspace root; holds `modelDescription.xml`.
+    pub dir: &'static str,
+    /// Hand-written part of the FMU's documentation (Markdown), relative to the workspace root.
+    pub docs: &'static str,
+}
+
+/// Every FMU `fmu-pack` builds.
+#[rustfmt::skip]
+pub const FMUS: &[FmuSpec] = &[
+    FmuSpec { package: "pc-flow-control-valve", dir: ".", docs: "docs/fmu-documentation.md" },
+];
