@@ -54,13 +54,22 @@ fn input_index(vr: u32) -> Option<usize> {
 impl ValveFmu {
     fn input_values(&self) -> InputValues {
         let u = &self.vars.inputs;
-        InputValues { p_u: u.p_u, p_d: u.p_d, h_c: u.h_c }
+        InputValues {
+            p_u: u.p_u,
+            p_d: u.p_d,
+            h_c: u.h_c,
+        }
     }
 
     /// A valve initialized from the current variables.
     fn build(&self) -> Result<Valve, SimError> {
         let mut valve = Valve::new(self.vars.params)?;
-        valve.initialize(self.start_time, self.input_values(), self.vars.params.init.steady, Branch::Centre)?;
+        valve.initialize(
+            self.start_time,
+            self.input_values(),
+            self.vars.params.init.steady,
+            Branch::Centre,
+        )?;
         for (i, r) in self.pending_rates.iter().enumerate() {
             for (k, &value) in r.iter().enumerate() {
                 if value != 0.0 {
@@ -120,12 +129,17 @@ impl Fmi2Model for ValveFmu {
             self.pending_rates[i] = [0.0; 2];
             if let Some(sim) = &mut self.sim {
                 let u = self.vars.inputs;
-                if let Err(e) = sim.set_inputs(InputValues { p_u: u.p_u, p_d: u.p_d, h_c: u.h_c }) {
+                if let Err(e) = sim.set_inputs(InputValues {
+                    p_u: u.p_u,
+                    p_d: u.p_d,
+                    h_c: u.h_c,
+                }) {
                     self.vars = before;
                     return Err(e.to_string());
                 }
                 for order in 1..=2 {
-                    sim.set_input_rate(i, order, 0.0).map_err(|e| e.to_string())?;
+                    sim.set_input_rate(i, order, 0.0)
+                        .map_err(|e| e.to_string())?;
                 }
             }
         }
@@ -140,7 +154,11 @@ impl Fmi2Model for ValveFmu {
     }
 
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
-        if self.vars.set_integer(vr, value) { Ok(()) } else { Err(format!("value reference {vr} cannot be set")) }
+        if self.vars.set_integer(vr, value) {
+            Ok(())
+        } else {
+            Err(format!("value reference {vr} cannot be set"))
+        }
     }
 
     fn get_boolean(&mut self, vr: u32) -> bool {
@@ -148,10 +166,19 @@ impl Fmi2Model for ValveFmu {
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {
-        if self.vars.set_boolean(vr, value) { Ok(()) } else { Err(format!("value reference {vr} cannot be set")) }
+        if self.vars.set_boolean(vr, value) {
+            Ok(())
+        } else {
+            Err(format!("value reference {vr} cannot be set"))
+        }
     }
 
-    fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, _stop: Option<f64>) -> Result<(), String> {
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        _stop: Option<f64>,
+    ) -> Result<(), String> {
         if let Some(tol) = tolerance {
             // The importer's tolerance, where it defines one, is the integrator's rtol.
             if !(tol > 0.0 && tol <= 1e-2) {
@@ -186,16 +213,27 @@ impl Fmi2Model for ValveFmu {
     }
 
     fn do_step(&mut self, t: f64, h: f64, ctx: &mut Ctx<'_>) -> Result<(), ModelError> {
-        let sim = self.sim.as_mut().ok_or_else(|| ModelError::error("the valve is not initialized"))?;
+        let sim = self
+            .sim
+            .as_mut()
+            .ok_or_else(|| ModelError::error("the valve is not initialized"))?;
         let before = sim.stats();
         match sim.advance(h) {
             Ok(()) => {
                 let (switches, n) = sim.last_switches();
                 for s in switches {
-                    ctx.log(Status::Ok, LOG_EVENTS, &format!("t = {} s: {:?} -> {:?}", s.t, s.from, s.to));
+                    ctx.log(
+                        Status::Ok,
+                        LOG_EVENTS,
+                        &format!("t = {} s: {:?} -> {:?}", s.t, s.from, s.to),
+                    );
                 }
                 if n > crate::model::valve::MAX_LOGGED_SWITCHES {
-                    ctx.log(Status::Ok, LOG_EVENTS, &format!("{n} mode switches in the step from t = {t} s"));
+                    ctx.log(
+                        Status::Ok,
+                        LOG_EVENTS,
+                        &format!("{n} mode switches in the step from t = {t} s"),
+                    );
                 }
                 if ctx.log_enabled(Status::Ok, LOG_SOLVER) {
                     let s = sim.stats();
@@ -219,17 +257,27 @@ impl Fmi2Model for ValveFmu {
                 Ok(())
             }
             Err(e @ SimError::Solver(_)) => {
-                ctx.log(Status::Discard, LOG_SOLVER, &format!("step t = {t} s, h = {h} s: {e}"));
-                Err(ModelError::discard(format!("step from t = {t} s with h = {h} s: {e}; the state is as before the step")))
+                ctx.log(
+                    Status::Discard,
+                    LOG_SOLVER,
+                    &format!("step t = {t} s, h = {h} s: {e}"),
+                );
+                Err(ModelError::discard(format!(
+                    "step from t = {t} s with h = {h} s: {e}; the state is as before the step"
+                )))
             }
-            Err(e) => Err(ModelError::discard(format!("step from t = {t} s with h = {h} s: {e}"))),
+            Err(e) => Err(ModelError::discard(format!(
+                "step from t = {t} s with h = {h} s: {e}"
+            ))),
         }
     }
 
     fn set_real_input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<(), String> {
         let i = input_index(vr).ok_or_else(|| format!("value reference {vr} is not an input"))?;
         if !(1..=2).contains(&order) {
-            return Err(format!("input derivative order {order} is not supported (1 or 2)"));
+            return Err(format!(
+                "input derivative order {order} is not supported (1 or 2)"
+            ));
         }
         let k = order as usize;
         match &mut self.sim {
@@ -243,11 +291,21 @@ impl Fmi2Model for ValveFmu {
 
     fn get_real_output_derivative(&mut self, vr: u32, order: i32) -> Result<f64, String> {
         if order != 1 {
-            return Err(format!("output derivative order {order} is not provided (maxOutputDerivativeOrder = 1)"));
+            return Err(format!(
+                "output derivative order {order} is not provided (maxOutputDerivativeOrder = 1)"
+            ));
         }
-        let sim = self.sim.as_ref().ok_or("output derivatives need an initialized valve")?;
-        let rates = Variables { outputs: sim.output_rates(), ..Variables::default() };
-        rates.get_real(vr).ok_or_else(|| format!("value reference {vr} is not a Real output"))
+        let sim = self
+            .sim
+            .as_ref()
+            .ok_or("output derivatives need an initialized valve")?;
+        let rates = Variables {
+            outputs: sim.output_rates(),
+            ..Variables::default()
+        };
+        rates
+            .get_real(vr)
+            .ok_or_else(|| format!("value reference {vr} is not a Real output"))
     }
 
     fn serialize_state(&self) -> Vec<u8> {
@@ -261,11 +319,17 @@ impl Fmi2Model for ValveFmu {
     }
 
     fn deserialize_state(&self, bytes: &[u8]) -> Result<Self, String> {
-        let s: StateBytes = serde_json::from_slice(bytes).map_err(|e| format!("valve state bytes: {e}"))?;
+        let s: StateBytes =
+            serde_json::from_slice(bytes).map_err(|e| format!("valve state bytes: {e}"))?;
         let sim = match &s.sim {
             Some(snap) => Some(Valve::from_snapshot(snap).map_err(|e| e.to_string())?),
             None => None,
         };
-        Ok(Self { vars: s.vars, sim, start_time: s.start_time, pending_rates: s.pending_rates })
+        Ok(Self {
+            vars: s.vars,
+            sim,
+            start_time: s.start_time,
+            pending_rates: s.pending_rates,
+        })
     }
 }

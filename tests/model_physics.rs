@@ -76,13 +76,9 @@ fn steady_state_has_zero_derivatives_and_does_not_drift() {
             h_c,
         };
         let s = steady_state(&g, &p.model, &u, Branch::Centre).unwrap();
-        for i in 0..5 {
-            // A derivative that would move the state by 1e-9 of its nominal size in 1 s at most.
-            assert!(
-                s.eval.dydt[i].abs() < 1e-9 * nominal[i] * 1e3,
-                "dp {dp}: dydt[{i}] = {}",
-                s.eval.dydt[i]
-            );
+        for (i, (d, n)) in s.eval.dydt.iter().zip(nominal).enumerate() {
+            // A derivative that would move the state by 1e-6 of its nominal size in 1 s at most.
+            assert!(d.abs() < 1e-6 * n, "dp {dp}: dydt[{i}] = {d}");
         }
         let mut v = Valve::new(p).unwrap();
         v.initialize(0.0, u, true, Branch::Centre).unwrap();

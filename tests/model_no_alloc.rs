@@ -1,0 +1,62 @@
+//! The stepping path allocates nothing: a counting global allocator watches `Valve::advance`
+//! through the Fig. 6 transient, with both integrators, stops and friction events included.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use pc_flow_control_valve::model::equations::InputValues;
+use pc_flow_control_valve::model::scenario::{FIG6_P_HIGH, FIG6_P_LOW, P_ATM};
+use pc_flow_control_valve::model::steady::Branch;
+use pc_flow_control_valve::model::{Valve, Variables};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn advance_does_not_allocate() {
+    let start = Variables::start_values();
+    for (method, f_c) in [(1, 0.0), (1, 5.0), (2, 0.0)] {
+        let mut p = start.params;
+        p.solver.method = method;
+        p.pc.F_c = f_c;
+        let mut v = Valve::new(p).unwrap();
+        let u = InputValues {
+            p_u: FIG6_P_LOW,
+            p_d: P_ATM,
+            h_c: 0.4e-3,
+        };
+        v.initialize(0.0, u, true, Branch::Centre).unwrap();
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        // Up to 14 MPa (the 0.4 mm setting hits the right stop), down to atmosphere (left stop).
+        for p_u in [FIG6_P_HIGH, P_ATM, FIG6_P_LOW] {
+            v.set_inputs(InputValues { p_u, ..u }).unwrap();
+            for _ in 0..50 {
+                v.advance(2e-4).unwrap();
+            }
+        }
+        let _ = v.outputs();
+        let allocated = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        assert_eq!(
+            allocated, 0,
+            "method {method}, F_c {f_c}: {allocated} allocations while stepping"
+        );
+        assert!(
+            v.stats().events > 0,
+            "method {method}: the run should cross stops"
+        );
+    }
+}
