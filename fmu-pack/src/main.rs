@@ -253,6 +253,28 @@ mod tests {
     }
 
     #[test]
+    fn documentation_lists_every_variable() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        for spec in FMUS {
+            let md = fmi2_build::load(&root.join(spec.dir).join("modelDescription.xml")).unwrap();
+            let markdown = std::fs::read_to_string(root.join(spec.docs)).unwrap();
+            let html = docs::render(&md, &markdown);
+            for v in &md.variables {
+                assert!(
+                    html.contains(&format!("<tr><td><code>{}</code>", v.name)),
+                    "{}",
+                    v.name
+                );
+            }
+            assert!(!html.contains("fmu-pack:"), "a marker was left in the page");
+            assert!(
+                !html.contains("src=") && !html.contains("<link"),
+                "external resource"
+            );
+        }
+    }
+
+    #[test]
     fn every_fmu_in_the_table_has_its_files() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         for spec in FMUS {
