@@ -239,10 +239,19 @@ impl<const N: usize> Radau5<N> {
         scale: &[f64; N],
         rtol: f64,
         retry_estimate: bool,
+        rescue: bool,
         z: &mut [[f64; N]; 3],
     ) -> Attempt {
         let k = self.k;
-        let maxit = self.settings.max_newton_iters.max(1);
+        // Rescue mode (after repeated failures of this step): Newton may
+        // contract slowly for any h where the rhs is not smooth (orifice
+        // square roots near zero pressure drop); then allow 4x the
+        // iterations, start from zero, and do not give up on a prediction.
+        let maxit = if rescue {
+            4 * self.settings.max_newton_iters.max(1)
+        } else {
+            self.settings.max_newton_iters.max(1)
+        };
         // Newton weights
         let mut sc = [0.0; N];
         for i in 0..N {
@@ -255,7 +264,7 @@ impl<const N: usize> Radau5<N> {
 
         // starting values: extrapolated collocation polynomial or zero
         let w_ = &self.warm;
-        if w_.cont_valid && w_.cont_t1 == t && w_.cont_y1 == *y0 && w_.cont_h > 0.0 {
+        if !rescue && w_.cont_valid && w_.cont_t1 == t && w_.cont_y1 == *y0 && w_.cont_h > 0.0 {
             let r = h / w_.cont_h;
             let mut p = [0.0; N];
             for s in 0..3 {
@@ -329,7 +338,7 @@ impl<const N: usize> Radau5<N> {
                     faccon = theta / (1.0 - theta);
                     let rem = (maxit - 1 - newt) as i32;
                     let dyth = faccon * dyno * theta.powi(rem) / kappa;
-                    if dyth >= 1.0 {
+                    if dyth >= 1.0 && !rescue {
                         let qnewt = dyth.clamp(1e-4, 20.0);
                         let hfac = 0.8 * qnewt.powf(-1.0 / (4.0 + f64::from(rem)));
                         return Attempt::Failed { hfac };
@@ -493,7 +502,8 @@ impl<const N: usize> Radau5<N> {
             let lu_ok = self.warm.h_lu > 0.0 && (h / self.warm.h_lu - 1.0).abs() <= LU_REUSE_RATIO;
             let outcome = if lu_ok || self.decompose(h) {
                 let retry = self.warm.first || last_rejected;
-                self.attempt(sys, t, h, y, &f0, &scale, rtol, retry, &mut z)
+                let rescue = failures >= 2;
+                self.attempt(sys, t, h, y, &f0, &scale, rtol, retry, rescue, &mut z)
             } else {
                 Attempt::Failed { hfac: 0.5 }
             };
