@@ -245,7 +245,11 @@ pub unsafe fn instantiate<M: Fmi2Model>(
         None
     } else {
         // SAFETY: non-NULL C string by the caller's contract.
-        Some(unsafe { CStr::from_ptr(instance_name) }.to_string_lossy().into_owned())
+        Some(
+            unsafe { CStr::from_ptr(instance_name) }
+                .to_string_lossy()
+                .into_owned(),
+        )
     };
     let on = logging_on != 0;
     let shown_name = name.clone().unwrap_or_default();

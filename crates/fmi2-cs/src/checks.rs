@@ -243,7 +243,13 @@ fn check_range(v: &VarInfo, value: f64, shown: &str) -> Result<(), String> {
 mod tests {
     use super::*;
 
-    const fn var(name: &'static str, vr: u32, ty: VarType, c: Causality, v: Variability) -> VarInfo {
+    const fn var(
+        name: &'static str,
+        vr: u32,
+        ty: VarType,
+        c: Causality,
+        v: Variability,
+    ) -> VarInfo {
         VarInfo {
             name,
             vr,
@@ -258,10 +264,34 @@ mod tests {
     }
 
     static UNSORTED: [VarInfo; 4] = [
-        var("b", 7, VarType::Real, Causality::Output, Variability::Continuous),
-        var("a", 2, VarType::Real, Causality::Input, Variability::Continuous),
-        var("n", 2, VarType::Integer, Causality::Parameter, Variability::Fixed),
-        var("alias_b", 7, VarType::Real, Causality::Local, Variability::Continuous),
+        var(
+            "b",
+            7,
+            VarType::Real,
+            Causality::Output,
+            Variability::Continuous,
+        ),
+        var(
+            "a",
+            2,
+            VarType::Real,
+            Causality::Input,
+            Variability::Continuous,
+        ),
+        var(
+            "n",
+            2,
+            VarType::Integer,
+            Causality::Parameter,
+            Variability::Fixed,
+        ),
+        var(
+            "alias_b",
+            7,
+            VarType::Real,
+            Causality::Local,
+            Variability::Continuous,
+        ),
     ];
 
     #[test]
@@ -269,9 +299,16 @@ mod tests {
         let idx = VarIndex::new(&UNSORTED);
         assert_eq!(idx.find(VarType::Real, 2).unwrap().name, "a");
         assert_eq!(idx.find(VarType::Integer, 2).unwrap().name, "n");
-        assert_eq!(idx.find(VarType::Real, 7).unwrap().name, "b", "first alias wins");
+        assert_eq!(
+            idx.find(VarType::Real, 7).unwrap().name,
+            "b",
+            "first alias wins"
+        );
         let e = idx.find(VarType::Boolean, 2).unwrap_err();
-        assert!(e.contains("the Real variable a") && e.contains("the Integer variable n"), "{e}");
+        assert!(
+            e.contains("the Real variable a") && e.contains("the Integer variable n"),
+            "{e}"
+        );
         let e = idx.find(VarType::Real, 3).unwrap_err();
         assert!(e.contains("unknown value reference 3"), "{e}");
     }
@@ -279,14 +316,41 @@ mod tests {
     #[test]
     fn set_rules() {
         use MachineState::*;
-        let fixed = var("p", 0, VarType::Real, Causality::Parameter, Variability::Fixed);
-        let tunable = var("k", 0, VarType::Real, Causality::Parameter, Variability::Tunable);
-        let input = var("u", 0, VarType::Real, Causality::Input, Variability::Continuous);
-        let output = var("y", 0, VarType::Real, Causality::Output, Variability::Continuous);
+        let fixed = var(
+            "p",
+            0,
+            VarType::Real,
+            Causality::Parameter,
+            Variability::Fixed,
+        );
+        let tunable = var(
+            "k",
+            0,
+            VarType::Real,
+            Causality::Parameter,
+            Variability::Tunable,
+        );
+        let input = var(
+            "u",
+            0,
+            VarType::Real,
+            Causality::Input,
+            Variability::Continuous,
+        );
+        let output = var(
+            "y",
+            0,
+            VarType::Real,
+            Causality::Output,
+            Variability::Continuous,
+        );
         assert!(may_set(&fixed, Instantiated).is_ok());
         assert!(may_set(&fixed, InitializationMode).is_ok());
         let e = may_set(&fixed, StepComplete).unwrap_err();
-        assert!(e.contains("p (fixed parameter)") && e.contains("stepComplete"), "{e}");
+        assert!(
+            e.contains("p (fixed parameter)") && e.contains("stepComplete"),
+            "{e}"
+        );
         assert!(may_set(&tunable, StepComplete).is_ok());
         assert!(may_set(&input, StepComplete).is_ok());
         assert!(may_set(&output, Instantiated).is_err());
@@ -297,7 +361,13 @@ mod tests {
 
     #[test]
     fn value_checks() {
-        let mut v = var("x", 0, VarType::Real, Causality::Input, Variability::Continuous);
+        let mut v = var(
+            "x",
+            0,
+            VarType::Real,
+            Causality::Input,
+            Variability::Continuous,
+        );
         v.min = 0.0;
         v.max = 2.0;
         assert!(check_real(&v, 1.0).is_ok());
@@ -314,7 +384,13 @@ mod tests {
 
     #[test]
     fn table_validation() {
-        let mut v = var("x", 0, VarType::Real, Causality::Input, Variability::Continuous);
+        let mut v = var(
+            "x",
+            0,
+            VarType::Real,
+            Causality::Input,
+            Variability::Continuous,
+        );
         assert!(validate_table(&[v]).is_ok());
         v.nominal = 0.0;
         assert!(validate_table(&[v]).unwrap_err().contains("nominal"));

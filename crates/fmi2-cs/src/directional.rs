@@ -34,8 +34,12 @@ fn probe<M: Fmi2Model>(
     out: &mut [f64],
 ) -> Result<(), String> {
     let mut m = model.clone();
-    m.set_real(known.vr, value)
-        .map_err(|e| format!("setting {} = {value} on a copy of the model failed: {e}", known.name))?;
+    m.set_real(known.vr, value).map_err(|e| {
+        format!(
+            "setting {} = {value} on a copy of the model failed: {e}",
+            known.name
+        )
+    })?;
     for (o, u) in out.iter_mut().zip(unknowns) {
         *o = m.get_real(u.vr);
     }

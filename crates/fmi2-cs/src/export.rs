@@ -52,7 +52,12 @@ macro_rules! export_fmi2 {
         ) -> $crate::sys::fmi2Status {
             // SAFETY: the importer's arguments are forwarded under the same contract.
             unsafe {
-                $crate::boundary::set_debug_logging::<$model>(c, logging_on, n_categories, categories)
+                $crate::boundary::set_debug_logging::<$model>(
+                    c,
+                    logging_on,
+                    n_categories,
+                    categories,
+                )
             }
         }
 
@@ -161,7 +166,9 @@ macro_rules! export_fmi2 {
         /// # Safety
         /// Arguments as the FMI 2.0 standard requires.
         #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2Reset(c: $crate::sys::fmi2Component) -> $crate::sys::fmi2Status {
+        pub unsafe extern "C" fn fmi2Reset(
+            c: $crate::sys::fmi2Component,
+        ) -> $crate::sys::fmi2Status {
             // SAFETY: the importer's arguments are forwarded under the same contract.
             unsafe { $crate::boundary::reset::<$model>(c) }
         }
@@ -352,7 +359,12 @@ macro_rules! export_fmi2 {
         ) -> $crate::sys::fmi2Status {
             // SAFETY: the importer's arguments are forwarded under the same contract.
             unsafe {
-                $crate::boundary::serialize_fmu_state::<$model>(c, fmu_state, serialized_state, size)
+                $crate::boundary::serialize_fmu_state::<$model>(
+                    c,
+                    fmu_state,
+                    serialized_state,
+                    size,
+                )
             }
         }
 
@@ -369,7 +381,12 @@ macro_rules! export_fmi2 {
         ) -> $crate::sys::fmi2Status {
             // SAFETY: the importer's arguments are forwarded under the same contract.
             unsafe {
-                $crate::boundary::deserialize_fmu_state::<$model>(c, serialized_state, size, fmu_state)
+                $crate::boundary::deserialize_fmu_state::<$model>(
+                    c,
+                    serialized_state,
+                    size,
+                    fmu_state,
+                )
             }
         }
 
@@ -414,7 +431,9 @@ macro_rules! export_fmi2 {
             value: *const $crate::sys::fmi2Real,
         ) -> $crate::sys::fmi2Status {
             // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::set_real_input_derivatives::<$model>(c, vr, nvr, order, value) }
+            unsafe {
+                $crate::boundary::set_real_input_derivatives::<$model>(c, vr, nvr, order, value)
+            }
         }
 
         /// FMI 2.0 `fmi2GetRealOutputDerivatives`.
@@ -430,7 +449,9 @@ macro_rules! export_fmi2 {
             value: *mut $crate::sys::fmi2Real,
         ) -> $crate::sys::fmi2Status {
             // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_real_output_derivatives::<$model>(c, vr, nvr, order, value) }
+            unsafe {
+                $crate::boundary::get_real_output_derivatives::<$model>(c, vr, nvr, order, value)
+            }
         }
 
         /// FMI 2.0 `fmi2DoStep` (synchronous).

@@ -213,13 +213,13 @@ type Op<T> = Result<T, Status>;
 impl<M: Fmi2Model> Instance<M> {
     /// `fmi2Instantiate` after the C arguments were checked: checks the GUID and the variable
     /// table and instantiates the model. On failure the reason is logged through `logger`,
-    /// which is handed back.
+    /// which is handed back (boxed: it is large).
     pub(crate) fn create(
         mut logger: Logger,
         guid: &str,
         resource_location: Option<&str>,
         visible: bool,
-    ) -> Result<Self, Logger> {
+    ) -> Result<Self, Box<Logger>> {
         let name = m::INSTANTIATE.name;
         if guid != M::GUID {
             logger.log_status(
@@ -230,7 +230,7 @@ impl<M: Fmi2Model> Instance<M> {
                     M::MODEL_IDENTIFIER
                 ),
             );
-            return Err(logger);
+            return Err(Box::new(logger));
         }
         if let Err(e) = checks::validate_table(M::VARIABLES) {
             logger.log_status(
@@ -240,13 +240,13 @@ impl<M: Fmi2Model> Instance<M> {
                     M::MODEL_IDENTIFIER
                 ),
             );
-            return Err(logger);
+            return Err(Box::new(logger));
         }
         let model = match M::instantiate(resource_location) {
             Ok(model) => model,
             Err(e) => {
                 logger.log_status(Status::Error, &format!("{name}: {e}"));
-                return Err(logger);
+                return Err(Box::new(logger));
             }
         };
         let mut instance = Instance {
@@ -352,7 +352,8 @@ impl<M: Fmi2Model> Instance<M> {
 
     /// Logs `func: message` with `status` (for `Discard` answers) and returns `Err(status)`.
     fn answer<T>(&mut self, status: Status, func: &str, message: impl std::fmt::Display) -> Op<T> {
-        self.logger.log_status(status, &format!("{func}: {message}"));
+        self.logger
+            .log_status(status, &format!("{func}: {message}"));
         Err(status)
     }
 
@@ -415,10 +416,7 @@ impl<M: Fmi2Model> Instance<M> {
         if vrs == values {
             Ok(())
         } else {
-            self.fail(
-                func,
-                format!("{vrs} value references but {values} values"),
-            )
+            self.fail(func, format!("{vrs} value references but {values} values"))
         }
     }
 
@@ -522,7 +520,10 @@ impl<M: Fmi2Model> Instance<M> {
         if let Some(tol) = tolerance
             && !(tol.is_finite() && tol > 0.0)
         {
-            return self.fail(name, format!("tolerance = {tol} is not a finite positive number"));
+            return self.fail(
+                name,
+                format!("tolerance = {tol} is not a finite positive number"),
+            );
         }
         if let Some(stop) = stop
             && !(stop.is_finite() && stop >= start)
@@ -916,8 +917,13 @@ impl<M: Fmi2Model> Instance<M> {
             }
             k_vars.push(v);
         }
-        match directional::directional_derivative(&self.model, &u_vars, &k_vars, dv_known, dv_unknown)
-        {
+        match directional::directional_derivative(
+            &self.model,
+            &u_vars,
+            &k_vars,
+            dv_known,
+            dv_unknown,
+        ) {
             Ok(()) => Ok(Status::Ok),
             Err(e) => self.fail(name, e),
         }
@@ -925,7 +931,12 @@ impl<M: Fmi2Model> Instance<M> {
 
     /// `fmi2SetRealInputDerivatives`: forwards each `(vr, order, value)` to the model after
     /// checking that `vr` is a Real input, `order >= 1` and `value` finite.
-    pub fn set_real_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Status {
+    pub fn set_real_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Status {
         flatten(self.run(m::SET_REAL_INPUT_DERIVATIVES, |s| {
             s.op_set_input_derivatives(vrs, orders, values)
         }))
@@ -945,7 +956,10 @@ impl<M: Fmi2Model> Instance<M> {
             if !x.is_finite() {
                 return self.fail(
                     name,
-                    format!("derivative of order {order} of {} = {x} is not a finite number", v.name),
+                    format!(
+                        "derivative of order {order} of {} = {x} is not a finite number",
+                        v.name
+                    ),
                 );
             }
         }
@@ -960,7 +974,12 @@ impl<M: Fmi2Model> Instance<M> {
 
     /// `fmi2GetRealOutputDerivatives`: asks the model for each `(vr, order)` after checking that
     /// `vr` is a Real output and `order >= 1`.
-    pub fn get_real_output_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &mut [f64]) -> Status {
+    pub fn get_real_output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &mut [f64],
+    ) -> Status {
         flatten(self.run(m::GET_REAL_OUTPUT_DERIVATIVES, |s| {
             s.op_get_output_derivatives(vrs, orders, values)
         }))
@@ -1012,10 +1031,7 @@ impl<M: Fmi2Model> Instance<M> {
             );
         }
         if order < 1 {
-            return self.fail(
-                func,
-                format!("order {order} for {} is not >= 1", v.name),
-            );
+            return self.fail(func, format!("order {order} for {} is not >= 1", v.name));
         }
         Ok(v)
     }
@@ -1033,7 +1049,10 @@ impl<M: Fmi2Model> Instance<M> {
     pub(crate) fn op_do_step(&mut self, t: f64, h: f64, no_set_prior: bool) -> Op<Status> {
         let name = m::DO_STEP.name;
         if !t.is_finite() {
-            return self.fail(name, format!("currentCommunicationPoint = {t} is not a finite number"));
+            return self.fail(
+                name,
+                format!("currentCommunicationPoint = {t} is not a finite number"),
+            );
         }
         if !(h.is_finite() && h > 0.0) {
             return self.fail(
@@ -1173,7 +1192,9 @@ impl<M: Fmi2Model> Instance<M> {
         self.answer(
             Status::Discard,
             func,
-            format!("{kind_name} ({kind}) is not available from this function (no step is ever pending)"),
+            format!(
+                "{kind_name} ({kind}) is not available from this function (no step is ever pending)"
+            ),
         )
     }
 }

@@ -28,13 +28,8 @@ use crate::sys;
 ///
 /// `logStatusDiscard` is one more than the four of the original brief: the FMI 2.0 standard
 /// recommends it and the layer uses it for discarded steps.
-pub const STANDARD_CATEGORIES: [&str; 5] = [
-    CAT_WARNING,
-    CAT_DISCARD,
-    CAT_ERROR,
-    CAT_FATAL,
-    CAT_ALL,
-];
+pub const STANDARD_CATEGORIES: [&str; 5] =
+    [CAT_WARNING, CAT_DISCARD, CAT_ERROR, CAT_FATAL, CAT_ALL];
 
 /// `logStatusWarning`.
 pub const CAT_WARNING: &str = "logStatusWarning";
@@ -243,7 +238,11 @@ impl Logger {
 
     /// `fmi2SetDebugLogging`: sets all flags (empty `categories`) or the listed ones. Refuses
     /// an unknown category without changing anything.
-    pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+    pub(crate) fn set_debug_logging(
+        &mut self,
+        on: bool,
+        categories: &[&str],
+    ) -> Result<(), String> {
         let mut indices = Vec::with_capacity(categories.len());
         for c in categories {
             match self.index_of(c) {

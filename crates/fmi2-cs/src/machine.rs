@@ -179,8 +179,7 @@ pub(crate) const GET_DIRECTIONAL_DERIVATIVE: FnRule = rule(
     States::of(&[Init, Done, Failed, Term]),
 );
 /// `fmi2SetRealInputDerivatives`.
-pub(crate) const SET_REAL_INPUT_DERIVATIVES: FnRule =
-    rule("fmi2SetRealInputDerivatives", SETTABLE);
+pub(crate) const SET_REAL_INPUT_DERIVATIVES: FnRule = rule("fmi2SetRealInputDerivatives", SETTABLE);
 /// `fmi2GetRealOutputDerivatives`.
 pub(crate) const GET_REAL_OUTPUT_DERIVATIVES: FnRule = rule(
     "fmi2GetRealOutputDerivatives",
@@ -222,9 +221,6 @@ mod tests {
         assert!(!RESET.allowed.contains(MachineState::Fatal));
         assert!(FREE_INSTANCE.allowed.contains(MachineState::Fatal));
         assert_eq!(CANCEL_STEP.allowed.names(), "none");
-        assert_eq!(
-            TERMINATE.allowed.names(),
-            "stepComplete, stepFailed"
-        );
+        assert_eq!(TERMINATE.allowed.names(), "stepComplete, stepFailed");
     }
 }

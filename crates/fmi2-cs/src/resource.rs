@@ -35,8 +35,8 @@ pub fn resource_path(location: &str) -> Result<PathBuf, String> {
     } else {
         location
     };
-    let decoded = percent_decode(path)
-        .map_err(|e| format!("fmuResourceLocation {location:?}: {e}"))?;
+    let decoded =
+        percent_decode(path).map_err(|e| format!("fmuResourceLocation {location:?}: {e}"))?;
     let decoded = windows_drive(decoded);
     let trimmed = if decoded.len() > 1 {
         decoded.trim_end_matches('/')
@@ -51,7 +51,8 @@ pub fn resource_path(location: &str) -> Result<PathBuf, String> {
 
 fn strip_prefix_ci<'a>(s: &'a str, prefix: &str) -> Option<&'a str> {
     let head = s.get(..prefix.len())?;
-    head.eq_ignore_ascii_case(prefix).then(|| &s[prefix.len()..])
+    head.eq_ignore_ascii_case(prefix)
+        .then(|| &s[prefix.len()..])
 }
 
 #[cfg(windows)]

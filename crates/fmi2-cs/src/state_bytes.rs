@@ -108,9 +108,8 @@ fn put_str(out: &mut Vec<u8>, s: &str) {
 pub(crate) fn encode<M: Fmi2Model>(state: &FmuState<M>) -> Vec<u8> {
     let payload = state.model.serialize_state();
     let c = &state.clock;
-    let mut out = Vec::with_capacity(
-        payload.len() + M::MODEL_IDENTIFIER.len() + M::GUID.len() + 80,
-    );
+    let mut out =
+        Vec::with_capacity(payload.len() + M::MODEL_IDENTIFIER.len() + M::GUID.len() + 80);
     out.extend_from_slice(&MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     put_str(&mut out, M::MODEL_IDENTIFIER);

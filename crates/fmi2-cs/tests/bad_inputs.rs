@@ -76,17 +76,31 @@ fn null_arrays_with_nonzero_count_are_errors() {
     type Call = fn(&Fmu) -> sys::fmi2Status;
     let cases: [(&str, &str, Call); 8] = [
         // SAFETY (all): live instance; the NULL arrays are the point of the test.
-        ("fmi2GetReal", "value[]", |f| unsafe { fmi2GetReal(f.c, [TAU, K].as_ptr(), 2, null_mut()) }),
+        ("fmi2GetReal", "value[]", |f| unsafe {
+            fmi2GetReal(f.c, [TAU, K].as_ptr(), 2, null_mut())
+        }),
         ("fmi2GetReal", "vr[]", |f| {
             let mut v = [0.0; 2];
             unsafe { fmi2GetReal(f.c, null(), 2, v.as_mut_ptr()) }
         }),
-        ("fmi2SetReal", "value[]", |f| unsafe { fmi2SetReal(f.c, [TAU].as_ptr(), 1, null()) }),
-        ("fmi2SetInteger", "vr[]", |f| unsafe { fmi2SetInteger(f.c, null(), 1, [1].as_ptr()) }),
-        ("fmi2GetBoolean", "value[]", |f| unsafe { fmi2GetBoolean(f.c, [STEADY].as_ptr(), 1, null_mut()) }),
-        ("fmi2SetString", "value[]", |f| unsafe { fmi2SetString(f.c, [LABEL].as_ptr(), 1, null()) }),
-        ("fmi2SetDebugLogging", "categories[]", |f| unsafe { fmi2SetDebugLogging(f.c, 1, 2, null()) }),
-        ("fmi2GetFMUstate", "FMUstate", |f| unsafe { fmi2GetFMUstate(f.c, null_mut()) }),
+        ("fmi2SetReal", "value[]", |f| unsafe {
+            fmi2SetReal(f.c, [TAU].as_ptr(), 1, null())
+        }),
+        ("fmi2SetInteger", "vr[]", |f| unsafe {
+            fmi2SetInteger(f.c, null(), 1, [1].as_ptr())
+        }),
+        ("fmi2GetBoolean", "value[]", |f| unsafe {
+            fmi2GetBoolean(f.c, [STEADY].as_ptr(), 1, null_mut())
+        }),
+        ("fmi2SetString", "value[]", |f| unsafe {
+            fmi2SetString(f.c, [LABEL].as_ptr(), 1, null())
+        }),
+        ("fmi2SetDebugLogging", "categories[]", |f| unsafe {
+            fmi2SetDebugLogging(f.c, 1, 2, null())
+        }),
+        ("fmi2GetFMUstate", "FMUstate", |f| unsafe {
+            fmi2GetFMUstate(f.c, null_mut())
+        }),
     ];
     for (func, arg, call) in cases {
         let fmu = Fmu::new(func);
@@ -110,7 +124,11 @@ fn status_functions_need_a_value_pointer() {
     // SAFETY: live instance, NULL output pointer on purpose.
     unsafe {
         assert_eq!(
-            fmi2GetRealStatus(fmu.c, sys::fmi2StatusKind_fmi2LastSuccessfulTime, null_mut()),
+            fmi2GetRealStatus(
+                fmu.c,
+                sys::fmi2StatusKind_fmi2LastSuccessfulTime,
+                null_mut()
+            ),
             ERROR
         );
     }
@@ -141,7 +159,10 @@ fn unknown_and_mistyped_value_references() {
     // A Real vr 10 exists, an Integer vr 10 does not.
     // SAFETY: live instance, one element.
     unsafe { assert_eq!(fmi2SetInteger(fmu.c, &FAIL_ABOVE, 1, &3), ERROR) };
-    fmu.assert_error_logged(&["fmi2SetInteger", "value reference 10 is the Real variable fail_above"]);
+    fmu.assert_error_logged(&[
+        "fmi2SetInteger",
+        "value reference 10 is the Real variable fail_above",
+    ]);
 }
 
 #[test]
@@ -218,10 +239,16 @@ fn derivative_argument_checks() {
         assert_eq!(fmu.reset(), OK);
         fmu.init(0.0);
         assert_eq!(fmi2SetRealInputDerivatives(fmu.c, &Y, 1, &1, &1.0), ERROR);
-        fmu.assert_error_logged(&["fmi2SetRealInputDerivatives", "y (continuous output) is not a Real input"]);
+        fmu.assert_error_logged(&[
+            "fmi2SetRealInputDerivatives",
+            "y (continuous output) is not a Real input",
+        ]);
         assert_eq!(fmu.reset(), OK);
         fmu.init(0.0);
-        assert_eq!(fmi2SetRealInputDerivatives(fmu.c, &U, 1, &1, &f64::NAN), ERROR);
+        assert_eq!(
+            fmi2SetRealInputDerivatives(fmu.c, &U, 1, &1, &f64::NAN),
+            ERROR
+        );
         fmu.assert_error_logged(&["fmi2SetRealInputDerivatives", "u = NaN"]);
         assert_eq!(fmu.reset(), OK);
         fmu.init(0.0);
@@ -230,11 +257,20 @@ fn derivative_argument_checks() {
         assert_eq!(fmu.reset(), OK);
         fmu.init(0.0);
         let mut x = 0.0;
-        assert_eq!(fmi2GetRealOutputDerivatives(fmu.c, &U, 1, &1, &mut x), ERROR);
-        fmu.assert_error_logged(&["fmi2GetRealOutputDerivatives", "u (continuous input) is not a Real output"]);
+        assert_eq!(
+            fmi2GetRealOutputDerivatives(fmu.c, &U, 1, &1, &mut x),
+            ERROR
+        );
+        fmu.assert_error_logged(&[
+            "fmi2GetRealOutputDerivatives",
+            "u (continuous input) is not a Real output",
+        ]);
         assert_eq!(fmu.reset(), OK);
         fmu.init(0.0);
-        assert_eq!(fmi2GetRealOutputDerivatives(fmu.c, &Y, 1, &-1, &mut x), ERROR);
+        assert_eq!(
+            fmi2GetRealOutputDerivatives(fmu.c, &Y, 1, &-1, &mut x),
+            ERROR
+        );
         fmu.assert_error_logged(&["fmi2GetRealOutputDerivatives", "order -1"]);
     }
 }

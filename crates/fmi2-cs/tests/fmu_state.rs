@@ -53,7 +53,10 @@ fn serialize(fmu: &Fmu, state: sys::fmi2FMUstate) -> Vec<u8> {
     unsafe {
         assert_eq!(fmi2SerializedFMUstateSize(fmu.c, state, &mut size), OK);
         let mut bytes = vec![0u8; size];
-        assert_eq!(fmi2SerializeFMUstate(fmu.c, state, bytes.as_mut_ptr().cast(), size), OK);
+        assert_eq!(
+            fmi2SerializeFMUstate(fmu.c, state, bytes.as_mut_ptr().cast(), size),
+            OK
+        );
         bytes
     }
 }
@@ -80,7 +83,11 @@ fn restore_continues_bit_for_bit() {
     unsafe {
         assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), OK);
         assert!(state.is_null());
-        assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), OK, "freeing NULL is a no-op");
+        assert_eq!(
+            fmi2FreeFMUstate(fmu.c, &mut state),
+            OK,
+            "freeing NULL is a no-op"
+        );
     }
 }
 
@@ -132,7 +139,11 @@ fn foreign_and_freed_state_pointers_are_refused() {
         assert_eq!(fmu.reset(), OK);
         let mut copy = theirs;
         assert_eq!(fmi2FreeFMUstate(other.c, &mut theirs), OK);
-        assert_eq!(fmi2FreeFMUstate(other.c, &mut copy), ERROR, "double free refused");
+        assert_eq!(
+            fmi2FreeFMUstate(other.c, &mut copy),
+            ERROR,
+            "double free refused"
+        );
         other.assert_error_logged(&["fmi2FreeFMUstate", "not a live FMU state"]);
     }
 }
@@ -196,8 +207,15 @@ fn serialize_needs_the_exact_size() {
     let mut buf = vec![0u8; n + 1];
     // SAFETY: live instance and state, buffer of n + 1 bytes.
     unsafe {
-        assert_eq!(fmi2SerializeFMUstate(fmu.c, state, buf.as_mut_ptr().cast(), n + 1), ERROR);
-        fmu.assert_error_logged(&["fmi2SerializeFMUstate", &format!("size = {}", n + 1), &n.to_string()]);
+        assert_eq!(
+            fmi2SerializeFMUstate(fmu.c, state, buf.as_mut_ptr().cast(), n + 1),
+            ERROR
+        );
+        fmu.assert_error_logged(&[
+            "fmi2SerializeFMUstate",
+            &format!("size = {}", n + 1),
+            &n.to_string(),
+        ]);
         assert_eq!(fmu.reset(), OK);
         assert_eq!(fmi2SerializeFMUstate(fmu.c, state, null_mut(), n), ERROR);
         fmu.assert_error_logged(&["fmi2SerializeFMUstate", "serializedState[] is NULL"]);
@@ -216,10 +234,18 @@ fn fix_crc(bytes: &mut [u8]) {
 fn assert_refused(fmu: &Fmu, good_state: sys::fmi2FMUstate, bytes: &[u8], needle: &str) {
     let mut slot: sys::fmi2FMUstate = null_mut();
     let y = fmu.real(Y);
-    assert_eq!(deserialize(fmu, bytes, &mut slot), ERROR, "{needle}: accepted");
+    assert_eq!(
+        deserialize(fmu, bytes, &mut slot),
+        ERROR,
+        "{needle}: accepted"
+    );
     assert!(slot.is_null(), "{needle}: slot written");
     fmu.assert_error_logged(&["fmi2DeSerializeFMUstate", needle]);
-    assert_eq!(fmu.real(Y).to_bits(), y.to_bits(), "{needle}: model changed");
+    assert_eq!(
+        fmu.real(Y).to_bits(),
+        y.to_bits(),
+        "{needle}: model changed"
+    );
     // Back from the error state.
     // SAFETY: live instance and state.
     unsafe { assert_eq!(fmi2SetFMUstate(fmu.c, good_state), OK) };
@@ -249,7 +275,11 @@ fn corrupted_bytes_are_refused() {
             let mut b = good.clone();
             b[byte] ^= 1 << bit;
             let mut slot: sys::fmi2FMUstate = null_mut();
-            assert_eq!(deserialize(&fmu, &b, &mut slot), ERROR, "flip byte {byte} bit {bit}");
+            assert_eq!(
+                deserialize(&fmu, &b, &mut slot),
+                ERROR,
+                "flip byte {byte} bit {bit}"
+            );
             assert!(slot.is_null());
             // SAFETY: live instance and state.
             unsafe { assert_eq!(fmi2SetFMUstate(fmu.c, state), OK) };

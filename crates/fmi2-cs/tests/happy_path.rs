@@ -14,7 +14,10 @@ use toy::*;
 fn types_platform_and_version() {
     // SAFETY: no arguments.
     unsafe {
-        assert_eq!(CStr::from_ptr(fmi2GetTypesPlatform()).to_bytes(), b"default");
+        assert_eq!(
+            CStr::from_ptr(fmi2GetTypesPlatform()).to_bytes(),
+            b"default"
+        );
         assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_bytes(), b"2.0");
         assert_eq!(
             CStr::from_ptr(fmi2GetTypesPlatform()).to_bytes_with_nul(),
@@ -60,7 +63,8 @@ fn every_function_in_a_normal_run() {
         assert_eq!(fmi2ExitInitializationMode(c), OK);
         let log = fmu.log();
         assert!(
-            log.iter().any(|r| r.category == "logToy" && r.message == "Toy happy: initialized y = 0"),
+            log.iter()
+                .any(|r| r.category == "logToy" && r.message == "Toy happy: initialized y = 0"),
             "{log:#?}"
         );
         assert!(log.iter().all(|r| r.instance == "happy"));
@@ -74,7 +78,10 @@ fn every_function_in_a_normal_run() {
         assert_eq!(fmi2GetBoolean(c, &STEADY, 1, &mut b), OK);
         assert_eq!(b, sys::fmi2False as i32);
         assert_eq!(fmu.get_string(LABEL), (OK, "lag of 100%s %n".to_owned()));
-        assert_eq!(fmu.get_string(RESOURCE), (OK, "/tmp/toy/resources".to_owned()));
+        assert_eq!(
+            fmu.get_string(RESOURCE),
+            (OK, "/tmp/toy/resources".to_owned())
+        );
 
         // Steps against the analytic solution.
         let h = 0.1;
@@ -95,7 +102,10 @@ fn every_function_in_a_normal_run() {
 
         // Status functions.
         let mut st = 99;
-        assert_eq!(fmi2GetStatus(c, sys::fmi2StatusKind_fmi2DoStepStatus, &mut st), OK);
+        assert_eq!(
+            fmi2GetStatus(c, sys::fmi2StatusKind_fmi2DoStepStatus, &mut st),
+            OK
+        );
         assert_eq!(st, OK);
         let mut last = 0.0;
         assert_eq!(
@@ -119,7 +129,10 @@ fn every_function_in_a_normal_run() {
             fmi2GetStringStatus(c, sys::fmi2StatusKind_fmi2PendingStatus, &mut s),
             DISCARD
         );
-        assert_eq!(fmi2GetStatus(c, sys::fmi2StatusKind_fmi2PendingStatus, &mut st), DISCARD);
+        assert_eq!(
+            fmi2GetStatus(c, sys::fmi2StatusKind_fmi2PendingStatus, &mut st),
+            DISCARD
+        );
         fmu.log();
 
         // Input and output derivatives.
@@ -154,9 +167,15 @@ fn every_function_in_a_normal_run() {
         let mut size = 0;
         assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), OK);
         let mut bytes = vec![0 as sys::fmi2Byte; size];
-        assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size), OK);
+        assert_eq!(
+            fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size),
+            OK
+        );
         let mut copy: sys::fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut copy), OK);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut copy),
+            OK
+        );
         assert!(!copy.is_null() && copy != state);
         assert_eq!(fmi2SetFMUstate(c, copy), OK);
         assert_eq!(fmu.step(t, h), OK);
@@ -206,10 +225,14 @@ fn debug_logging_is_filtered_and_errors_always_reported() {
     fmu.init(0.0);
     let log = fmu.log();
     assert!(
-        log.iter().any(|r| r.category == "logAll" && r.message.contains("fmi2ExitInitializationMode")),
+        log.iter()
+            .any(|r| r.category == "logAll" && r.message.contains("fmi2ExitInitializationMode")),
         "{log:#?}"
     );
-    assert!(log.iter().any(|r| r.category == "logToy"), "logAll enables model categories too");
+    assert!(
+        log.iter().any(|r| r.category == "logToy"),
+        "logAll enables model categories too"
+    );
 
     // Unknown category: error, nothing changed.
     // SAFETY: live instance, valid array.
@@ -242,7 +265,10 @@ fn null_component_environment_is_tolerated() {
         fmi2FreeInstance(c);
     }
     let after = recorder::NULL_ENV_CALLS.load(std::sync::atomic::Ordering::SeqCst);
-    assert!(after > before, "the logger was called with the NULL environment");
+    assert!(
+        after > before,
+        "the logger was called with the NULL environment"
+    );
 }
 
 #[test]
@@ -250,7 +276,11 @@ fn instantiate_refusals_return_null_and_log() {
     let rec = recorder::Recorder::default();
     let callbacks = recorder::callbacks(Some(&rec));
     let guid = CString::new(GUID).unwrap();
-    let inst = |name: *const i8, ty, guid: *const i8, res: *const i8, f: *const sys::fmi2CallbackFunctions| {
+    let inst = |name: *const i8,
+                ty,
+                guid: *const i8,
+                res: *const i8,
+                f: *const sys::fmi2CallbackFunctions| {
         // SAFETY: NULL or valid arguments.
         unsafe { fmi2Instantiate(name, ty, guid, res, f, 0, 0) }
     };
@@ -263,33 +293,108 @@ fn instantiate_refusals_return_null_and_log() {
             .join("\n")
     };
 
-    assert!(inst(c"me".as_ptr(), sys::fmi2Type_fmi2ModelExchange, guid.as_ptr(), std::ptr::null(), &*callbacks).is_null());
+    assert!(
+        inst(
+            c"me".as_ptr(),
+            sys::fmi2Type_fmi2ModelExchange,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &*callbacks
+        )
+        .is_null()
+    );
     let l = log_of(&rec);
-    assert!(l.contains("fmi2Instantiate") && l.contains("fmi2ModelExchange") && l.contains("logStatusError"), "{l}");
+    assert!(
+        l.contains("fmi2Instantiate")
+            && l.contains("fmi2ModelExchange")
+            && l.contains("logStatusError"),
+        "{l}"
+    );
 
-    assert!(inst(c"g".as_ptr(), cs, c"{other}".as_ptr(), std::ptr::null(), &*callbacks).is_null());
+    assert!(
+        inst(
+            c"g".as_ptr(),
+            cs,
+            c"{other}".as_ptr(),
+            std::ptr::null(),
+            &*callbacks
+        )
+        .is_null()
+    );
     let l = log_of(&rec);
-    assert!(l.contains("{other}") && l.contains(GUID), "both GUIDs logged: {l}");
+    assert!(
+        l.contains("{other}") && l.contains(GUID),
+        "both GUIDs logged: {l}"
+    );
 
-    assert!(inst(std::ptr::null(), cs, guid.as_ptr(), std::ptr::null(), &*callbacks).is_null());
+    assert!(
+        inst(
+            std::ptr::null(),
+            cs,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &*callbacks
+        )
+        .is_null()
+    );
     assert!(log_of(&rec).contains("instanceName is NULL"));
 
-    assert!(inst(c"n".as_ptr(), cs, std::ptr::null(), std::ptr::null(), &*callbacks).is_null());
+    assert!(
+        inst(
+            c"n".as_ptr(),
+            cs,
+            std::ptr::null(),
+            std::ptr::null(),
+            &*callbacks
+        )
+        .is_null()
+    );
     assert!(log_of(&rec).contains("fmuGUID is NULL"));
 
-    assert!(inst(c"r".as_ptr(), cs, guid.as_ptr(), c"file:///refuse".as_ptr(), &*callbacks).is_null());
+    assert!(
+        inst(
+            c"r".as_ptr(),
+            cs,
+            guid.as_ptr(),
+            c"file:///refuse".as_ptr(),
+            &*callbacks
+        )
+        .is_null()
+    );
     assert!(log_of(&rec).contains("Toy refuses the resource location"));
 
-    assert!(inst(c"f".as_ptr(), cs, guid.as_ptr(), std::ptr::null(), std::ptr::null()).is_null());
+    assert!(
+        inst(
+            c"f".as_ptr(),
+            cs,
+            guid.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null()
+        )
+        .is_null()
+    );
     let mut no_logger = *callbacks;
     no_logger.logger = None;
-    assert!(inst(c"l".as_ptr(), cs, guid.as_ptr(), std::ptr::null(), &no_logger).is_null());
+    assert!(
+        inst(
+            c"l".as_ptr(),
+            cs,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &no_logger
+        )
+        .is_null()
+    );
 
     // Accepted resource forms, and NULL allocators.
     let mut no_alloc = *callbacks;
     no_alloc.allocateMemory = None;
     no_alloc.freeMemory = None;
-    for res in [c"file:/tmp/x".as_ptr(), c"file:///tmp/x".as_ptr(), std::ptr::null()] {
+    for res in [
+        c"file:/tmp/x".as_ptr(),
+        c"file:///tmp/x".as_ptr(),
+        std::ptr::null(),
+    ] {
         let c = inst(c"ok".as_ptr(), cs, guid.as_ptr(), res, &no_alloc);
         assert!(!c.is_null(), "{}", log_of(&rec));
         // SAFETY: live instance.

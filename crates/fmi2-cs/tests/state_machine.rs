@@ -13,7 +13,11 @@ use toy::*;
 fn step_before_initialization_is_an_error_and_only_reset_helps() {
     let fmu = Fmu::new("early");
     assert_eq!(fmu.step(0.0, 0.1), ERROR);
-    fmu.assert_error_logged(&["fmi2DoStep", "not allowed in state instantiated", "stepComplete"]);
+    fmu.assert_error_logged(&[
+        "fmi2DoStep",
+        "not allowed in state instantiated",
+        "stepComplete",
+    ]);
     // Now in state error: setting and stepping are refused, reading is allowed.
     assert_eq!(fmu.set_real(U, 1.0), ERROR);
     fmu.assert_error_logged(&["fmi2SetReal", "state error"]);
@@ -35,24 +39,48 @@ fn calls_in_the_wrong_state_name_function_and_state() {
     type Call = fn(&Fmu) -> sys::fmi2Status;
     let cases: [(&str, Call, &str); 6] = [
         // SAFETY (all): a live instance.
-        ("fmi2ExitInitializationMode", |f| unsafe { fmi2ExitInitializationMode(f.c) }, "instantiated"),
-        ("fmi2Terminate", |f| unsafe { fmi2Terminate(f.c) }, "instantiated"),
-        ("fmi2GetStatus", |f| {
-            let mut s = 0;
-            unsafe { fmi2GetStatus(f.c, sys::fmi2StatusKind_fmi2DoStepStatus, &mut s) }
-        }, "instantiated"),
-        ("fmi2GetRealOutputDerivatives", |f| {
-            let (o, mut x) = (1, 0.0);
-            unsafe { fmi2GetRealOutputDerivatives(f.c, &Y, 1, &o, &mut x) }
-        }, "instantiated"),
-        ("fmi2GetDirectionalDerivative", |f| {
-            let (s, mut x) = (1.0, 0.0);
-            unsafe { fmi2GetDirectionalDerivative(f.c, &Z, 1, &U, 1, &s, &mut x) }
-        }, "instantiated"),
-        ("fmi2SetupExperiment", |f| {
-            f.init(0.0);
-            unsafe { fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0) }
-        }, "stepComplete"),
+        (
+            "fmi2ExitInitializationMode",
+            |f| unsafe { fmi2ExitInitializationMode(f.c) },
+            "instantiated",
+        ),
+        (
+            "fmi2Terminate",
+            |f| unsafe { fmi2Terminate(f.c) },
+            "instantiated",
+        ),
+        (
+            "fmi2GetStatus",
+            |f| {
+                let mut s = 0;
+                unsafe { fmi2GetStatus(f.c, sys::fmi2StatusKind_fmi2DoStepStatus, &mut s) }
+            },
+            "instantiated",
+        ),
+        (
+            "fmi2GetRealOutputDerivatives",
+            |f| {
+                let (o, mut x) = (1, 0.0);
+                unsafe { fmi2GetRealOutputDerivatives(f.c, &Y, 1, &o, &mut x) }
+            },
+            "instantiated",
+        ),
+        (
+            "fmi2GetDirectionalDerivative",
+            |f| {
+                let (s, mut x) = (1.0, 0.0);
+                unsafe { fmi2GetDirectionalDerivative(f.c, &Z, 1, &U, 1, &s, &mut x) }
+            },
+            "instantiated",
+        ),
+        (
+            "fmi2SetupExperiment",
+            |f| {
+                f.init(0.0);
+                unsafe { fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0) }
+            },
+            "stepComplete",
+        ),
     ];
     for (name, call, state) in cases {
         let fmu = Fmu::new(name);
@@ -180,7 +208,10 @@ fn discarded_step_goes_to_step_failed() {
         );
         assert_eq!(term, 0);
         let mut st = 0;
-        assert_eq!(fmi2GetStatus(fmu.c, sys::fmi2StatusKind_fmi2DoStepStatus, &mut st), OK);
+        assert_eq!(
+            fmi2GetStatus(fmu.c, sys::fmi2StatusKind_fmi2DoStepStatus, &mut st),
+            OK
+        );
         assert_eq!(st, DISCARD);
         // stepFailed: no further step, no setting; terminate is fine.
         assert_eq!(fmu.step(0.1, 0.05), ERROR);
@@ -200,7 +231,11 @@ fn communication_point_and_step_size_checks() {
     let fmu = Fmu::new("time");
     fmu.init(1.0);
     assert_eq!(fmu.step(0.0, 0.1), ERROR);
-    fmu.assert_error_logged(&["fmi2DoStep", "currentCommunicationPoint = 0", "time of the instance, 1"]);
+    fmu.assert_error_logged(&[
+        "fmi2DoStep",
+        "currentCommunicationPoint = 0",
+        "time of the instance, 1",
+    ]);
     for (t, h, needle) in [
         (1.0, 0.0, "communicationStepSize = 0"),
         (1.0, -0.1, "communicationStepSize = -0.1"),
@@ -235,7 +270,10 @@ fn long_run_with_drifting_master_clock_is_accepted() {
         assert_eq!(fmu.step(t, h), OK, "step {k} at t = {t}");
         fmu_clock += h;
     }
-    assert!(max_drift > 0.0, "the clocks did drift apart, so the tolerance was needed");
+    assert!(
+        max_drift > 0.0,
+        "the clocks did drift apart, so the tolerance was needed"
+    );
 }
 
 #[test]
@@ -249,7 +287,11 @@ fn stop_time_is_enforced_with_tolerance() {
     }
     assert_eq!(fmu.step(0.0, 0.1), OK);
     assert_eq!(fmu.step(0.1, 0.1), OK);
-    assert_eq!(fmu.step(0.2, 0.1), OK, "0.2 + 0.1 = 0.30000000000000004 is within tolerance");
+    assert_eq!(
+        fmu.step(0.2, 0.1),
+        OK,
+        "0.2 + 0.1 = 0.30000000000000004 is within tolerance"
+    );
     assert_eq!(fmu.step(0.30000000000000004, 0.1), ERROR);
     fmu.assert_error_logged(&["fmi2DoStep", "after stopTime = 0.3"]);
 
@@ -287,7 +329,10 @@ fn reset_restores_start_values_and_keeps_logging_settings() {
     assert_eq!(fmu.real(Y), 0.0);
     assert_eq!(fmu.get_integer(STEPS), (OK, 0));
     let log = fmu.log();
-    assert!(log.iter().any(|r| r.category == "logToy"), "logToy still on after reset: {log:#?}");
+    assert!(
+        log.iter().any(|r| r.category == "logToy"),
+        "logToy still on after reset: {log:#?}"
+    );
     // Time restarts: a step from the old time is refused.
     assert_eq!(fmu.step(1.0, 0.1), ERROR);
 }

@@ -60,18 +60,114 @@ const fn v(
 const INF: f64 = f64::INFINITY;
 
 pub static VARS: [VarInfo; 12] = [
-    v("z", Z, VarType::Real, Causality::Output, Variability::Continuous, -INF, INF),
-    v("tau", TAU, VarType::Real, Causality::Parameter, Variability::Fixed, 1e-3, 1e3),
-    v("u", U, VarType::Real, Causality::Input, Variability::Continuous, -100.0, 100.0),
-    v("k", K, VarType::Real, Causality::Parameter, Variability::Tunable, -10.0, 10.0),
-    v("y", Y, VarType::Real, Causality::Output, Variability::Continuous, -INF, INF),
-    v("fail_above", FAIL_ABOVE, VarType::Real, Causality::Parameter, Variability::Tunable, 0.0, INF),
-    v("one", ONE, VarType::Real, Causality::Local, Variability::Constant, -INF, INF),
-    v("substeps", SUBSTEPS, VarType::Integer, Causality::Parameter, Variability::Fixed, 1.0, 10.0),
-    v("steps", STEPS, VarType::Integer, Causality::Output, Variability::Discrete, -INF, INF),
-    v("steady", STEADY, VarType::Boolean, Causality::Parameter, Variability::Fixed, -INF, INF),
-    v("label", LABEL, VarType::String, Causality::Parameter, Variability::Fixed, -INF, INF),
-    v("resource", RESOURCE, VarType::String, Causality::Local, Variability::Fixed, -INF, INF),
+    v(
+        "z",
+        Z,
+        VarType::Real,
+        Causality::Output,
+        Variability::Continuous,
+        -INF,
+        INF,
+    ),
+    v(
+        "tau",
+        TAU,
+        VarType::Real,
+        Causality::Parameter,
+        Variability::Fixed,
+        1e-3,
+        1e3,
+    ),
+    v(
+        "u",
+        U,
+        VarType::Real,
+        Causality::Input,
+        Variability::Continuous,
+        -100.0,
+        100.0,
+    ),
+    v(
+        "k",
+        K,
+        VarType::Real,
+        Causality::Parameter,
+        Variability::Tunable,
+        -10.0,
+        10.0,
+    ),
+    v(
+        "y",
+        Y,
+        VarType::Real,
+        Causality::Output,
+        Variability::Continuous,
+        -INF,
+        INF,
+    ),
+    v(
+        "fail_above",
+        FAIL_ABOVE,
+        VarType::Real,
+        Causality::Parameter,
+        Variability::Tunable,
+        0.0,
+        INF,
+    ),
+    v(
+        "one",
+        ONE,
+        VarType::Real,
+        Causality::Local,
+        Variability::Constant,
+        -INF,
+        INF,
+    ),
+    v(
+        "substeps",
+        SUBSTEPS,
+        VarType::Integer,
+        Causality::Parameter,
+        Variability::Fixed,
+        1.0,
+        10.0,
+    ),
+    v(
+        "steps",
+        STEPS,
+        VarType::Integer,
+        Causality::Output,
+        Variability::Discrete,
+        -INF,
+        INF,
+    ),
+    v(
+        "steady",
+        STEADY,
+        VarType::Boolean,
+        Causality::Parameter,
+        Variability::Fixed,
+        -INF,
+        INF,
+    ),
+    v(
+        "label",
+        LABEL,
+        VarType::String,
+        Causality::Parameter,
+        Variability::Fixed,
+        -INF,
+        INF,
+    ),
+    v(
+        "resource",
+        RESOURCE,
+        VarType::String,
+        Causality::Local,
+        Variability::Fixed,
+        -INF,
+        INF,
+    ),
 ];
 
 #[derive(Clone, Debug, PartialEq)]
@@ -370,7 +466,9 @@ impl Fmu {
             String::new()
         } else {
             // SAFETY: valid until the next call.
-            unsafe { CStr::from_ptr(p as *const c_char) }.to_string_lossy().into_owned()
+            unsafe { CStr::from_ptr(p as *const c_char) }
+                .to_string_lossy()
+                .into_owned()
         };
         (s, text)
     }

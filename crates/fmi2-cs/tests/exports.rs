@@ -1,0 +1,187 @@
+//! The example FMU `examples/lag_fmu.rs` as a real shared library: exactly the 34 FMI 2.0
+//! functions are exported (nothing else), every one resolves with `dlsym` as fmpy does, and a
+//! short simulation through the loaded library works.
+//!
+//! `cargo test` builds examples along with the tests; when only this test target is built
+//! (`cargo test --test exports`), the library is built here with the same cargo.
+
+#[path = "support/recorder.rs"]
+mod recorder;
+
+use std::path::PathBuf;
+use std::process::Command;
+use std::sync::OnceLock;
+
+use fmi2_cs::sys;
+use libloading::{Library, Symbol};
+
+const FUNCTIONS: [&str; 34] = [
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+/// Path of the example FMU library, built first if missing (once per test process).
+fn library_path() -> PathBuf {
+    static PATH: OnceLock<PathBuf> = OnceLock::new();
+    PATH.get_or_init(find_or_build).clone()
+}
+
+fn find_or_build() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let profile_dir = exe.parent().unwrap().parent().unwrap().to_path_buf();
+    let lib = profile_dir.join("examples").join(format!(
+        "{}lag_fmu{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    ));
+    if !lib.exists() {
+        let release = profile_dir.file_name().is_some_and(|n| n == "release");
+        let mut cmd = Command::new(env!("CARGO"));
+        cmd.args(["build", "--example", "lag_fmu", "--manifest-path"])
+            .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"));
+        if release {
+            cmd.arg("--release");
+        }
+        let status = cmd.status().expect("cargo runs");
+        assert!(status.success(), "building the example FMU failed");
+    }
+    assert!(lib.exists(), "{} missing", lib.display());
+    lib
+}
+
+#[test]
+fn exports_exactly_the_fmi2_functions() {
+    let lib = library_path();
+    let out = Command::new("nm")
+        .args(["-D", "--defined-only", "--format=posix"])
+        .arg(&lib)
+        .output()
+        .expect("nm (binutils) is installed");
+    assert!(out.status.success());
+    let mut names: Vec<String> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.split_whitespace().next().map(str::to_owned))
+        .collect();
+    names.sort();
+    let mut expected: Vec<String> = FUNCTIONS.iter().map(|s| (*s).to_owned()).collect();
+    expected.sort();
+    assert_eq!(names, expected);
+}
+
+#[test]
+fn every_function_resolves_and_a_simulation_runs() {
+    let path = library_path();
+    // SAFETY: loading our own example library, whose initializers are plain Rust.
+    let lib = unsafe { Library::new(&path) }.unwrap();
+    for name in FUNCTIONS {
+        // SAFETY: only the address is looked up.
+        let sym: Result<Symbol<'_, unsafe extern "C" fn()>, _> =
+            unsafe { lib.get(name.as_bytes()) };
+        assert!(sym.is_ok(), "{name} does not resolve");
+    }
+    // SAFETY: the symbols have the FMI 2.0 signatures (checked at compile time by the macro).
+    unsafe {
+        let instantiate: Symbol<
+            '_,
+            unsafe extern "C" fn(
+                sys::fmi2String,
+                sys::fmi2Type,
+                sys::fmi2String,
+                sys::fmi2String,
+                *const sys::fmi2CallbackFunctions,
+                sys::fmi2Boolean,
+                sys::fmi2Boolean,
+            ) -> sys::fmi2Component,
+        > = lib.get(b"fmi2Instantiate").unwrap();
+        let setup: Symbol<
+            '_,
+            unsafe extern "C" fn(sys::fmi2Component, i32, f64, f64, i32, f64) -> u32,
+        > = lib.get(b"fmi2SetupExperiment").unwrap();
+        let enter: Symbol<'_, unsafe extern "C" fn(sys::fmi2Component) -> u32> =
+            lib.get(b"fmi2EnterInitializationMode").unwrap();
+        let exit: Symbol<'_, unsafe extern "C" fn(sys::fmi2Component) -> u32> =
+            lib.get(b"fmi2ExitInitializationMode").unwrap();
+        let set_real: Symbol<
+            '_,
+            unsafe extern "C" fn(sys::fmi2Component, *const u32, usize, *const f64) -> u32,
+        > = lib.get(b"fmi2SetReal").unwrap();
+        let get_real: Symbol<
+            '_,
+            unsafe extern "C" fn(sys::fmi2Component, *const u32, usize, *mut f64) -> u32,
+        > = lib.get(b"fmi2GetReal").unwrap();
+        let do_step: Symbol<'_, unsafe extern "C" fn(sys::fmi2Component, f64, f64, i32) -> u32> =
+            lib.get(b"fmi2DoStep").unwrap();
+        let free: Symbol<'_, unsafe extern "C" fn(sys::fmi2Component)> =
+            lib.get(b"fmi2FreeInstance").unwrap();
+
+        let rec = recorder::Recorder::default();
+        let cb = recorder::callbacks(Some(&rec));
+        let c = instantiate(
+            c"lag".as_ptr(),
+            sys::fmi2Type_fmi2CoSimulation,
+            c"{8c4e810f-3df3-4a00-8276-176fa3c9f000}".as_ptr(),
+            std::ptr::null(),
+            &*cb,
+            0,
+            0,
+        );
+        assert!(!c.is_null(), "{:?}", rec.all());
+        assert_eq!(setup(c, 0, 0.0, 0.0, 0, 0.0), 0);
+        assert_eq!(set_real(c, &0, 1, &0.5), 0); // tau
+        assert_eq!(enter(c), 0);
+        assert_eq!(exit(c), 0);
+        assert_eq!(set_real(c, &1, 1, &1.0), 0); // u
+        let mut t = 0.0;
+        let mut expected = 0.0f64;
+        for _ in 0..10 {
+            assert_eq!(do_step(c, t, 0.05, 1), 0);
+            expected = 1.0 + (expected - 1.0) * (-0.05f64 / 0.5).exp();
+            t += 0.05;
+        }
+        let mut y = 0.0;
+        assert_eq!(get_real(c, &2, 1, &mut y), 0);
+        assert_eq!(y, expected);
+        // An error through the loaded library is logged through the recorder.
+        assert_eq!(set_real(c, &1, 1, &f64::NAN), sys::fmi2Status_fmi2Error);
+        assert!(
+            rec.all()
+                .iter()
+                .any(|r| r.message == "fmi2SetReal: u = NaN is not a finite number")
+        );
+        free(c);
+        assert!(rec.violations().is_empty());
+    }
+}
