@@ -14,6 +14,13 @@
 //! * then hands slices and Rust values to [`Instance`].
 //!
 //! The functions are public for the macro only; an FMU crate does not call them.
+//!
+//! # Safety
+//!
+//! Every `unsafe fn` here requires what the FMI 2.0 standard requires of an importer: `c` is
+//! NULL or an instance returned by `fmi2Instantiate` of this FMU and not yet freed, and it is
+//! not used by two threads at once; every pointer argument is NULL or valid for the count that
+//! goes with it, for the duration of the call.
 
 use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -320,7 +327,7 @@ pub unsafe fn instantiate<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; `c` must not be used afterwards.
+/// As for every function of this module (see [Safety](self#safety)); `c` must not be used afterwards.
 pub unsafe fn free_instance<M: Fmi2Model>(c: sys::fmi2Component) {
     // SAFETY: forwarded.
     let Some(ptr) = (unsafe { live_instance::<M>(c) }) else {
@@ -341,7 +348,7 @@ pub unsafe fn free_instance<M: Fmi2Model>(c: sys::fmi2Component) {
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; `categories` NULL or `n_categories` C strings.
+/// As for every function of this module (see [Safety](self#safety)); `categories` NULL or `n_categories` C strings.
 pub unsafe fn set_debug_logging<M: Fmi2Model>(
     c: sys::fmi2Component,
     logging_on: sys::fmi2Boolean,
@@ -368,7 +375,7 @@ pub unsafe fn set_debug_logging<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`].
+/// As for every function of this module (see [Safety](self#safety)).
 pub unsafe fn setup_experiment<M: Fmi2Model>(
     c: sys::fmi2Component,
     tolerance_defined: sys::fmi2Boolean,
@@ -393,7 +400,7 @@ pub unsafe fn setup_experiment<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`].
+/// As for every function of this module (see [Safety](self#safety)).
 pub unsafe fn enter_initialization_mode<M: Fmi2Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     // SAFETY: forwarded.
     unsafe {
@@ -407,7 +414,7 @@ pub unsafe fn enter_initialization_mode<M: Fmi2Model>(c: sys::fmi2Component) -> 
 ///
 /// # Safety
 ///
-/// As for [`with_instance`].
+/// As for every function of this module (see [Safety](self#safety)).
 pub unsafe fn exit_initialization_mode<M: Fmi2Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     // SAFETY: forwarded.
     unsafe {
@@ -421,7 +428,7 @@ pub unsafe fn exit_initialization_mode<M: Fmi2Model>(c: sys::fmi2Component) -> s
 ///
 /// # Safety
 ///
-/// As for [`with_instance`].
+/// As for every function of this module (see [Safety](self#safety)).
 pub unsafe fn terminate<M: Fmi2Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     // SAFETY: forwarded.
     unsafe { with_instance::<M>(m::TERMINATE.name, c, |inst| inst.terminate()) }
@@ -431,7 +438,7 @@ pub unsafe fn terminate<M: Fmi2Model>(c: sys::fmi2Component) -> sys::fmi2Status 
 ///
 /// # Safety
 ///
-/// As for [`with_instance`].
+/// As for every function of this module (see [Safety](self#safety)).
 pub unsafe fn reset<M: Fmi2Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     // SAFETY: forwarded.
     unsafe { with_instance::<M>(m::RESET.name, c, |inst| inst.reset()) }
@@ -441,7 +448,7 @@ pub unsafe fn reset<M: Fmi2Model>(c: sys::fmi2Component) -> sys::fmi2Status {
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; `vr` and `value` NULL or `nvr` elements.
+/// As for every function of this module (see [Safety](self#safety)); `vr` and `value` NULL or `nvr` elements.
 pub unsafe fn get_real<M: Fmi2Model>(
     c: sys::fmi2Component,
     vr: *const sys::fmi2ValueReference,
@@ -547,7 +554,7 @@ pub unsafe fn get_string<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; `vr` and `value` NULL or `nvr` elements.
+/// As for every function of this module (see [Safety](self#safety)); `vr` and `value` NULL or `nvr` elements.
 pub unsafe fn set_real<M: Fmi2Model>(
     c: sys::fmi2Component,
     vr: *const sys::fmi2ValueReference,
@@ -670,7 +677,7 @@ fn registered<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; `fmu_state` NULL or valid for reading and writing one pointer.
+/// As for every function of this module (see [Safety](self#safety)); `fmu_state` NULL or valid for reading and writing one pointer.
 pub unsafe fn get_fmu_state<M: Fmi2Model>(
     c: sys::fmi2Component,
     fmu_state: *mut sys::fmi2FMUstate,
@@ -699,7 +706,7 @@ pub unsafe fn get_fmu_state<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`].
+/// As for every function of this module (see [Safety](self#safety)).
 pub unsafe fn set_fmu_state<M: Fmi2Model>(
     c: sys::fmi2Component,
     fmu_state: sys::fmi2FMUstate,
@@ -722,7 +729,7 @@ pub unsafe fn set_fmu_state<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; `fmu_state` NULL or valid for reading and writing one pointer.
+/// As for every function of this module (see [Safety](self#safety)); `fmu_state` NULL or valid for reading and writing one pointer.
 pub unsafe fn free_fmu_state<M: Fmi2Model>(
     c: sys::fmi2Component,
     fmu_state: *mut sys::fmi2FMUstate,
@@ -754,7 +761,7 @@ pub unsafe fn free_fmu_state<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; `size` NULL or valid for writing.
+/// As for every function of this module (see [Safety](self#safety)); `size` NULL or valid for writing.
 pub unsafe fn serialized_fmu_state_size<M: Fmi2Model>(
     c: sys::fmi2Component,
     fmu_state: sys::fmi2FMUstate,
@@ -780,7 +787,7 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; `serialized_state` NULL or `size` writable bytes.
+/// As for every function of this module (see [Safety](self#safety)); `serialized_state` NULL or `size` writable bytes.
 pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
     c: sys::fmi2Component,
     fmu_state: sys::fmi2FMUstate,
@@ -822,7 +829,7 @@ pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; `serialized_state` NULL or `size` readable bytes, `fmu_state`
+/// As for every function of this module (see [Safety](self#safety)); `serialized_state` NULL or `size` readable bytes, `fmu_state`
 /// NULL or valid for reading and writing one pointer.
 pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
     c: sys::fmi2Component,
@@ -864,7 +871,7 @@ pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; each array NULL or of its count.
+/// As for every function of this module (see [Safety](self#safety)); each array NULL or of its count.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn get_directional_derivative<M: Fmi2Model>(
     c: sys::fmi2Component,
@@ -894,7 +901,7 @@ pub unsafe fn get_directional_derivative<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; each array NULL or `nvr` elements.
+/// As for every function of this module (see [Safety](self#safety)); each array NULL or `nvr` elements.
 pub unsafe fn set_real_input_derivatives<M: Fmi2Model>(
     c: sys::fmi2Component,
     vr: *const sys::fmi2ValueReference,
@@ -920,7 +927,7 @@ pub unsafe fn set_real_input_derivatives<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; each array NULL or `nvr` elements.
+/// As for every function of this module (see [Safety](self#safety)); each array NULL or `nvr` elements.
 pub unsafe fn get_real_output_derivatives<M: Fmi2Model>(
     c: sys::fmi2Component,
     vr: *const sys::fmi2ValueReference,
@@ -946,7 +953,7 @@ pub unsafe fn get_real_output_derivatives<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`].
+/// As for every function of this module (see [Safety](self#safety)).
 pub unsafe fn do_step<M: Fmi2Model>(
     c: sys::fmi2Component,
     current_communication_point: sys::fmi2Real,
@@ -969,7 +976,7 @@ pub unsafe fn do_step<M: Fmi2Model>(
 ///
 /// # Safety
 ///
-/// As for [`with_instance`].
+/// As for every function of this module (see [Safety](self#safety)).
 pub unsafe fn cancel_step<M: Fmi2Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     // SAFETY: forwarded.
     unsafe { with_instance::<M>(m::CANCEL_STEP.name, c, |inst| inst.cancel_step()) }
@@ -979,7 +986,7 @@ pub unsafe fn cancel_step<M: Fmi2Model>(c: sys::fmi2Component) -> sys::fmi2Statu
 ///
 /// # Safety
 ///
-/// As for [`with_instance`]; `value` NULL or valid for writing.
+/// As for every function of this module (see [Safety](self#safety)); `value` NULL or valid for writing.
 pub unsafe fn get_status<M: Fmi2Model>(
     c: sys::fmi2Component,
     kind: sys::fmi2StatusKind,

@@ -32,6 +32,8 @@
 //! [`Ctx`]), [`state_bytes`] (serialization format), [`directional`] (finite differences),
 //! [`boundary`] (all pointer handling and the panic boundary), [`export`] (the macro).
 
+#![warn(missing_docs)]
+
 pub mod boundary;
 pub mod checks;
 pub mod directional;
