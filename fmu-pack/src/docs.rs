@@ -258,29 +258,27 @@ fn table<'a>(
     vars: impl Iterator<Item = &'a Variable>,
     feedthrough: bool,
 ) -> String {
-    let mut cols = vec![
-        "Name",
-        "vr",
-        "Type",
-        "Variability",
-        "Unit",
-        "Display unit",
-        "Start",
-        "Min",
-        "Max",
-    ];
+    let vars: Vec<&Variable> = vars.collect();
+    // Start, min and max only where some variable of the table has one.
+    let start_col = vars.iter().any(|v| v.start.is_some());
+    let min_col = vars.iter().any(|v| v.min.is_some());
+    let max_col = vars.iter().any(|v| v.max.is_some());
+    let mut cols = vec!["Name", "vr", "Type", "Variability", "Unit", "Display unit"];
+    let mut numeric = vec![false, true, false, false, false, false];
+    for (present, name) in [(start_col, "Start"), (min_col, "Min"), (max_col, "Max")] {
+        if present {
+            cols.push(name);
+            numeric.push(true);
+        }
+    }
     if feedthrough {
         cols.push("Direct feedthrough");
+        numeric.push(false);
     }
     cols.push("Description");
     let mut o = header(&cols);
     for v in vars {
         let opt = |x: Option<f64>| x.map_or_else(String::new, |x| quantity(md, v, x));
-        let start = match &v.start {
-            Some(fmi2_build::Value::Real(x)) => quantity(md, v, *x),
-            Some(other) => esc(&other.to_string()),
-            None => String::new(),
-        };
         let mut cells = vec![
             format!("<code>{}</code>", esc(&v.name)),
             v.vr.to_string(),
@@ -288,11 +286,20 @@ fn table<'a>(
             v.variability.xml_name().to_owned(),
             esc(v.unit.as_deref().unwrap_or("")),
             esc(v.display_unit.as_deref().unwrap_or("")),
-            start,
-            opt(v.min),
-            opt(v.max),
         ];
-        let mut numeric = vec![false, true, false, false, false, false, true, true, true];
+        if start_col {
+            cells.push(match &v.start {
+                Some(fmi2_build::Value::Real(x)) => quantity(md, v, *x),
+                Some(other) => esc(&other.to_string()),
+                None => String::new(),
+            });
+        }
+        if min_col {
+            cells.push(opt(v.min));
+        }
+        if max_col {
+            cells.push(opt(v.max));
+        }
         if feedthrough {
             cells.push(match md.output_dependencies(v) {
                 None => "all inputs".to_owned(),
@@ -303,7 +310,6 @@ fn table<'a>(
                     .collect::<Vec<_>>()
                     .join(", "),
             });
-            numeric.push(false);
         }
         cells.push(esc(v.description.as_deref().unwrap_or("")));
         o.push_str(&row(&cells, &numeric));

@@ -438,7 +438,7 @@ impl ModelDescription {
     /// Names of the knowns an output depends on according to `<ModelStructure><Outputs>`:
     /// `None` if the output is not listed or its `dependencies` are absent (all knowns).
     pub fn output_dependencies(&self, var: &Variable) -> Option<Vec<&str>> {
-        let index = self.variables.iter().position(|v| std::ptr::eq(v, var))? + 1;
+        let index = self.variables.iter().position(|v| v.name == var.name)? + 1;
         let unknown = self.outputs.iter().find(|u| u.index == index)?;
         let deps = unknown.dependencies.as_ref()?;
         Some(

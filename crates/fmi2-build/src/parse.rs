@@ -1,6 +1,6 @@
 //! Reading `modelDescription.xml` into a [`ModelDescription`]. This step only checks what it
 //! needs to build the record (well-formed XML, numbers that parse, known attribute values);
-//! the rules between elements are checked in [`crate::check`].
+//! the rules between elements are checked in [`crate::check()`].
 
 use roxmltree::{Document, Node};
 
