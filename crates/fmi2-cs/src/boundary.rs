@@ -22,7 +22,7 @@
 //! not used by two threads at once; every pointer argument is NULL or valid for the count that
 //! goes with it, for the duration of the call.
 
-use std::ffi::{CStr, c_char};
+use std::ffi::{CStr, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr::NonNull;
 
@@ -35,6 +35,72 @@ use crate::sys;
 use crate::variables::VarType;
 
 type Op<T> = Result<T, Status>;
+
+/// FMU states handed out to the importer as `fmi2FMUstate` pointers. The instance owns them:
+/// pointers are checked against this list before any use (a foreign or freed pointer is
+/// refused without being dereferenced), and `fmi2FreeInstance` frees those the importer did
+/// not free.
+pub(crate) struct StateRegistry<M> {
+    live: Vec<NonNull<FmuState<M>>>,
+}
+
+// SAFETY: the registry exclusively owns the boxes its pointers came from (like a
+// `Vec<Box<FmuState<M>>>`), so sending it is sending `FmuState<M>`s, which are `Send` when `M`
+// is.
+unsafe impl<M: Send> Send for StateRegistry<M> {}
+
+impl<M> StateRegistry<M> {
+    pub(crate) fn new() -> Self {
+        StateRegistry { live: Vec::new() }
+    }
+
+    /// Boxes `state` and returns the pointer for the importer.
+    pub(crate) fn insert(&mut self, state: FmuState<M>) -> NonNull<FmuState<M>> {
+        let ptr = NonNull::from(Box::leak(Box::new(state)));
+        self.live.push(ptr);
+        ptr
+    }
+
+    /// The registered state behind an importer's pointer, `None` if it is not one of ours.
+    pub(crate) fn find(&self, ptr: sys::fmi2FMUstate) -> Option<NonNull<FmuState<M>>> {
+        self.live
+            .iter()
+            .copied()
+            .find(|p| p.as_ptr().cast::<c_void>() == ptr)
+    }
+
+    /// Frees a registered state; `false` if it is not one of ours.
+    pub(crate) fn remove(&mut self, ptr: sys::fmi2FMUstate) -> bool {
+        match self
+            .live
+            .iter()
+            .position(|p| p.as_ptr().cast::<c_void>() == ptr)
+        {
+            Some(i) => {
+                let p = self.live.swap_remove(i);
+                // SAFETY: `p` came from `Box::leak` in `insert` and was just removed from the
+                // list, so this is the only owner and the box is freed exactly once.
+                drop(unsafe { Box::from_raw(p.as_ptr()) });
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Number of live states.
+    pub(crate) fn len(&self) -> usize {
+        self.live.len()
+    }
+}
+
+impl<M> Drop for StateRegistry<M> {
+    fn drop(&mut self) {
+        for p in self.live.drain(..) {
+            // SAFETY: as in `remove`: each pointer is owned only by this list.
+            drop(unsafe { Box::from_raw(p.as_ptr()) });
+        }
+    }
+}
 
 fn flatten(r: Op<Status>) -> Status {
     r.unwrap_or_else(|s| s)
