@@ -193,8 +193,8 @@ fn bench<const N: usize>(title: &str, mut sys: Linear<N>) {
         5,
     );
     for (theta, label) in [
-        (0.1, "Radau5 rtol 1e-6"),
-        (0.001, "Radau5 rtol 1e-6 thet 1e-3"),
+        (0.001, "Radau5 rtol 1e-6"),
+        (0.1, "Radau5 rtol 1e-6 theta 0.1"),
     ] {
         let st = Settings {
             rtol: 1e-6,
