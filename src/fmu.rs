@@ -81,7 +81,8 @@ impl ValveFmu {
     }
 
     /// Recomputes the outputs from the simulation, or from a provisional initialization before
-    /// it exists (outputs may be read in initialization mode).
+    /// it exists (outputs may be read in initialization mode). Fails, rather than reporting
+    /// made-up values, when the parameters or inputs set so far admit no initial state.
     fn refresh_outputs(&mut self) -> Result<(), String> {
         self.vars.outputs = match &self.sim {
             Some(sim) => sim.outputs(),
@@ -112,11 +113,13 @@ impl Fmi2Model for ValveFmu {
         })
     }
 
-    fn get_real(&mut self, vr: u32) -> f64 {
-        if Self::is_output(vr) && self.refresh_outputs().is_err() {
-            return f64::NAN;
+    fn get_real(&mut self, vr: u32) -> Result<f64, String> {
+        if Self::is_output(vr) {
+            self.refresh_outputs()?;
         }
-        self.vars.get_real(vr).unwrap_or(f64::NAN)
+        self.vars
+            .get_real(vr)
+            .ok_or_else(|| format!("value reference {vr} is not a Real"))
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
@@ -146,11 +149,13 @@ impl Fmi2Model for ValveFmu {
         Ok(())
     }
 
-    fn get_integer(&mut self, vr: u32) -> i32 {
-        if Self::is_output(vr) && self.refresh_outputs().is_err() {
-            return -1;
+    fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
+        if Self::is_output(vr) {
+            self.refresh_outputs()?;
         }
-        self.vars.get_integer(vr).unwrap_or(-1)
+        self.vars
+            .get_integer(vr)
+            .ok_or_else(|| format!("value reference {vr} is not an Integer"))
     }
 
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
@@ -161,8 +166,10 @@ impl Fmi2Model for ValveFmu {
         }
     }
 
-    fn get_boolean(&mut self, vr: u32) -> bool {
-        self.vars.get_boolean(vr).unwrap_or(false)
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, String> {
+        self.vars
+            .get_boolean(vr)
+            .ok_or_else(|| format!("value reference {vr} is not a Boolean"))
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {

@@ -55,12 +55,12 @@ impl Fmi2Model for Lag {
         })
     }
 
-    fn get_real(&mut self, vr: u32) -> f64 {
-        match vr {
+    fn get_real(&mut self, vr: u32) -> Result<f64, String> {
+        Ok(match vr {
             TAU => self.tau,
             U => self.u,
             _ => self.y,
-        }
+        })
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {

@@ -41,7 +41,9 @@ fn probe<M: Fmi2Model>(
         )
     })?;
     for (o, u) in out.iter_mut().zip(unknowns) {
-        *o = m.get_real(u.vr);
+        *o = m
+            .get_real(u.vr)
+            .map_err(|e| format!("reading {} on a copy of the model failed: {e}", u.name))?;
     }
     Ok(())
 }
@@ -63,7 +65,10 @@ pub(crate) fn directional_derivative<M: Fmi2Model>(
         if s == 0.0 {
             continue;
         }
-        let u = model.clone().get_real(known.vr);
+        let u = model
+            .clone()
+            .get_real(known.vr)
+            .map_err(|e| format!("reading {} failed: {e}", known.name))?;
         let scale = u.abs().max(known.nominal);
         let d = central_factor() * scale;
         let (u_hi, u_lo) = if u + d <= known.max && u - d >= known.min {

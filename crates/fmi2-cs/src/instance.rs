@@ -562,8 +562,11 @@ impl<M: Fmi2Model> Instance<M> {
         let name = m::GET_REAL.name;
         self.same_len(name, vrs.len(), values.len())?;
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            self.readable(name, VarType::Real, vr)?;
-            *out = self.model.get_real(vr);
+            let info = self.readable(name, VarType::Real, vr)?;
+            *out = match self.model.get_real(vr) {
+                Ok(v) => v,
+                Err(e) => return self.fail(name, format_args!("{} cannot be read: {e}", info.name)),
+            };
         }
         Ok(Status::Ok)
     }
@@ -577,8 +580,11 @@ impl<M: Fmi2Model> Instance<M> {
         let name = m::GET_INTEGER.name;
         self.same_len(name, vrs.len(), values.len())?;
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            self.readable(name, VarType::Integer, vr)?;
-            *out = self.model.get_integer(vr);
+            let info = self.readable(name, VarType::Integer, vr)?;
+            *out = match self.model.get_integer(vr) {
+                Ok(v) => v,
+                Err(e) => return self.fail(name, format_args!("{} cannot be read: {e}", info.name)),
+            };
         }
         Ok(Status::Ok)
     }
@@ -592,8 +598,11 @@ impl<M: Fmi2Model> Instance<M> {
         let name = m::GET_BOOLEAN.name;
         self.same_len(name, vrs.len(), values.len())?;
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            self.readable(name, VarType::Boolean, vr)?;
-            *out = self.model.get_boolean(vr);
+            let info = self.readable(name, VarType::Boolean, vr)?;
+            *out = match self.model.get_boolean(vr) {
+                Ok(v) => v,
+                Err(e) => return self.fail(name, format_args!("{} cannot be read: {e}", info.name)),
+            };
         }
         Ok(Status::Ok)
     }
@@ -607,8 +616,11 @@ impl<M: Fmi2Model> Instance<M> {
         let name = m::GET_STRING.name;
         let mut strings = Vec::with_capacity(vrs.len());
         for &vr in vrs {
-            self.readable(name, VarType::String, vr)?;
-            strings.push(c_string_lossy(&self.model.get_string(vr)));
+            let info = self.readable(name, VarType::String, vr)?;
+            match self.model.get_string(vr) {
+                Ok(v) => strings.push(c_string_lossy(&v)),
+                Err(e) => return self.fail(name, format_args!("{} cannot be read: {e}", info.name)),
+            }
         }
         self.strings = strings;
         Ok(Status::Ok)

@@ -124,8 +124,9 @@ pub trait Fmi2Model: Clone + Send + 'static {
 
     /// Value of the Real variable `vr` (already checked to be a declared Real that may be read
     /// in the current state). `&mut self` allows refreshing outputs lazily after inputs were
-    /// set.
-    fn get_real(&mut self, vr: u32) -> f64;
+    /// set. An `Err` (e.g. outputs that cannot be computed from the parameters set so far)
+    /// makes the call return `fmi2Error` with the message logged: never a made-up value.
+    fn get_real(&mut self, vr: u32) -> Result<f64, String>;
 
     /// Sets the Real variable `vr`; `value` is already checked to be finite and within the
     /// declared `[min, max]`, and the state machine allows setting this variable now. An `Err`
@@ -134,10 +135,10 @@ pub trait Fmi2Model: Clone + Send + 'static {
 
     /// Value of the Integer variable `vr` (checked like [`Fmi2Model::get_real`]).
     ///
-    /// The default panics (so the call returns `fmi2Fatal`): a model that declares Integer
+    /// The default refuses (the call returns `fmi2Error`): a model that declares Integer
     /// variables must implement it.
-    fn get_integer(&mut self, vr: u32) -> i32 {
-        panic!("the model declares Integer variable {vr} but does not implement get_integer")
+    fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
+        Err(format!("the model declares Integer variable {vr} but does not implement get_integer"))
     }
 
     /// Sets the Integer variable `vr` (checked to be within `[min, max]`). The default refuses.
@@ -147,10 +148,10 @@ pub trait Fmi2Model: Clone + Send + 'static {
         ))
     }
 
-    /// Value of the Boolean variable `vr`. The default panics, like
+    /// Value of the Boolean variable `vr`. The default refuses, like
     /// [`Fmi2Model::get_integer`].
-    fn get_boolean(&mut self, vr: u32) -> bool {
-        panic!("the model declares Boolean variable {vr} but does not implement get_boolean")
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, String> {
+        Err(format!("the model declares Boolean variable {vr} but does not implement get_boolean"))
     }
 
     /// Sets the Boolean variable `vr`. The default refuses.
@@ -160,11 +161,11 @@ pub trait Fmi2Model: Clone + Send + 'static {
         ))
     }
 
-    /// Value of the String variable `vr`. The default panics, like
+    /// Value of the String variable `vr`. The default refuses, like
     /// [`Fmi2Model::get_integer`]. A NUL character inside the string is replaced by U+FFFD
     /// when it is handed to C.
-    fn get_string(&mut self, vr: u32) -> String {
-        panic!("the model declares String variable {vr} but does not implement get_string")
+    fn get_string(&mut self, vr: u32) -> Result<String, String> {
+        Err(format!("the model declares String variable {vr} but does not implement get_string"))
     }
 
     /// Sets the String variable `vr` (the layer checked that the C string is non-NULL and

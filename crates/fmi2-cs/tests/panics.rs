@@ -44,7 +44,7 @@ static VARS: [VarInfo; 3] = [
         Causality::Output,
         Variability::Continuous,
     ),
-    // Declared, but `get_integer` is not implemented: the default panics.
+    // Declared, but `get_integer` is not implemented: the default refuses.
     var(
         "n",
         N,
@@ -71,11 +71,11 @@ impl Fmi2Model for Bomb {
         }
         Ok(Bomb { u: 0.0 })
     }
-    fn get_real(&mut self, vr: u32) -> f64 {
+    fn get_real(&mut self, vr: u32) -> Result<f64, String> {
         if vr == BOOM {
             panic!("boom read");
         }
-        self.u
+        Ok(self.u)
     }
     fn set_real(&mut self, _vr: u32, value: f64) -> Result<(), String> {
         self.u = value;
@@ -220,16 +220,22 @@ fn panic_in_a_getter_is_fatal() {
 }
 
 #[test]
-fn unimplemented_integer_getter_is_fatal() {
+fn unimplemented_integer_getter_is_an_error_not_a_value() {
     let inst = running();
     let mut n = 0;
     // SAFETY: live instance.
-    unsafe { assert_eq!(fmi2GetInteger(inst.c, &N, 1, &mut n), FATAL) };
-    fatal_logged(
-        &inst.rec,
-        &["fmi2GetInteger", "does not implement get_integer"],
+    unsafe { assert_eq!(fmi2GetInteger(inst.c, &N, 1, &mut n), ERROR) };
+    let log = inst.rec.take();
+    assert!(
+        log.iter().any(|r| r.status == ERROR
+            && r.message.contains("fmi2GetInteger")
+            && r.message.contains("n cannot be read")
+            && r.message.contains("does not implement get_integer")),
+        "no error message: {log:#?}"
     );
-    only_free_remains(&inst);
+    // The instance is in the error state: reset brings it back.
+    // SAFETY: live instance.
+    unsafe { assert_eq!(fmi2Reset(inst.c), OK) };
 }
 
 #[test]

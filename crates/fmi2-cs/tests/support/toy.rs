@@ -220,8 +220,8 @@ impl Fmi2Model for Toy {
         })
     }
 
-    fn get_real(&mut self, vr: u32) -> f64 {
-        match vr {
+    fn get_real(&mut self, vr: u32) -> Result<f64, String> {
+        Ok(match vr {
             TAU => self.tau,
             K => self.k,
             U => self.u,
@@ -230,7 +230,7 @@ impl Fmi2Model for Toy {
             FAIL_ABOVE => self.fail_above,
             ONE => 1.0,
             _ => unreachable!("validated by the layer"),
-        }
+        })
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
@@ -244,11 +244,11 @@ impl Fmi2Model for Toy {
         Ok(())
     }
 
-    fn get_integer(&mut self, vr: u32) -> i32 {
-        match vr {
+    fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
+        Ok(match vr {
             SUBSTEPS => self.substeps,
             _ => self.steps,
-        }
+        })
     }
 
     fn set_integer(&mut self, _vr: u32, value: i32) -> Result<(), String> {
@@ -256,8 +256,8 @@ impl Fmi2Model for Toy {
         Ok(())
     }
 
-    fn get_boolean(&mut self, _vr: u32) -> bool {
-        self.steady
+    fn get_boolean(&mut self, _vr: u32) -> Result<bool, String> {
+        Ok(self.steady)
     }
 
     fn set_boolean(&mut self, _vr: u32, value: bool) -> Result<(), String> {
@@ -265,11 +265,11 @@ impl Fmi2Model for Toy {
         Ok(())
     }
 
-    fn get_string(&mut self, vr: u32) -> String {
-        match vr {
+    fn get_string(&mut self, vr: u32) -> Result<String, String> {
+        Ok(match vr {
             LABEL => self.label.clone(),
             _ => self.resource.clone(),
-        }
+        })
     }
 
     fn set_string(&mut self, _vr: u32, value: &str) -> Result<(), String> {
