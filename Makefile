@@ -1,0 +1,82 @@
+# Entry points of the repository. `make demo` and `make test` work on a fresh Debian 12 machine
+# with Rust (rustup), gcc and python3: scripts/bootstrap installs what is missing (libclang-dev,
+# a Python venv in .venv with the pinned packages of requirements.txt).
+#
+#   make demo    pack the FMU and produce the report in target/report
+#   make test    format and lint checks, Rust tests, pack the FMU, Python tests against the FMU
+#   make fmu     build and pack target/fmu/PCFlowControlValve.fmu
+#   make bench   cargo bench --bench fig6
+#   make clean   remove build outputs (target/); `make distclean` also removes .venv
+
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := help
+
+CARGO ?= cargo
+# fmu-pack writes to <cargo target dir>/fmu, so follow CARGO_TARGET_DIR when it is set.
+TARGET_DIR := $(or $(CARGO_TARGET_DIR),target)
+FMU := $(TARGET_DIR)/fmu/PCFlowControlValve.fmu
+REPORT := $(TARGET_DIR)/report
+PY := .venv/bin/python
+PYTEST_ARGS ?= -q
+
+export FMU_PATH := $(abspath $(FMU))
+
+PACK := $(CARGO) run --release -p fmu-pack
+
+.PHONY: help bootstrap fmu test demo bench clean distclean
+
+help:
+	@echo "make demo       pack the FMU and write the report to $(REPORT)"
+	@echo "make test       fmt, clippy, cargo test, pack the FMU, pytest tests/python"
+	@echo "make fmu        build and pack $(FMU)"
+	@echo "make bench      cargo bench --bench fig6"
+	@echo "make clean      remove target/ (make distclean also removes .venv)"
+
+bootstrap:
+	@echo "==> bootstrap: install libclang-dev and the Python venv .venv if missing"
+	@bash scripts/bootstrap
+
+fmu: bootstrap
+	@echo "==> fmu: $(PACK) (writes $(FMU))"
+	$(PACK)
+	@test -f "$(FMU)" || { echo "error: fmu-pack did not write $(FMU)" >&2; exit 1; }
+
+# One step after the other; the first failure stops the run with make's non-zero exit.
+# pytest exits 5 when it collects no test, which counts as a failure here too.
+test: bootstrap
+	@echo "==> test: cargo fmt --all --check"
+	$(CARGO) fmt --all --check
+	@echo "==> test: cargo clippy --workspace --all-targets -- -D warnings"
+	$(CARGO) clippy --workspace --all-targets -- -D warnings
+	@echo "==> test: cargo test --workspace --release"
+	$(CARGO) test --workspace --release
+	@echo "==> test: pack the FMU: $(PACK)"
+	$(PACK)
+	@test -f "$(FMU)" || { echo "error: fmu-pack did not write $(FMU)" >&2; exit 1; }
+	@echo "==> test: $(PY) -m pytest tests/python $(PYTEST_ARGS) (FMU: $(FMU))"
+	$(PY) -m pytest tests/python $(PYTEST_ARGS)
+	@echo "==> test: all steps passed"
+
+demo: fmu
+	@mkdir -p "$(REPORT)"
+	@if [ -f demo/run.py ]; then \
+		echo "==> demo: $(PY) demo/run.py --out $(REPORT)"; \
+		$(PY) demo/run.py --out "$(REPORT)"; \
+	else \
+		echo "==> demo: no demo/run.py yet; Fig. 6 step through fmpy: scripts/fig6_step.py"; \
+		$(PY) scripts/fig6_step.py --fmu "$(FMU)" --out "$(REPORT)"; \
+	fi
+	@echo "==> demo: done; results in $(REPORT)/"
+
+bench: bootstrap
+	@echo "==> bench: cargo bench --bench fig6"
+	$(CARGO) bench --bench fig6
+
+clean:
+	@echo "==> clean: cargo clean (removes $(TARGET_DIR)/, with the FMU and the report)"
+	$(CARGO) clean
+
+distclean: clean
+	@echo "==> distclean: remove .venv"
+	rm -rf .venv

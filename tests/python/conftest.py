@@ -1,0 +1,280 @@
+"""Shared fixtures for the Python tests of the packed FMU.
+
+The FMU under test is ``target/fmu/PCFlowControlValve.fmu`` (what ``cargo run --release -p
+fmu-pack`` writes), or the file named by the environment variable ``FMU_PATH`` (``make test``
+sets it, following ``CARGO_TARGET_DIR``). A missing FMU is a test failure, never a skip.
+
+Fixtures:
+
+``fmu_path``           the .fmu file
+``fmu_dir``            the FMU extracted once per session (fmpy and the low-level API use it)
+``model_description``  fmpy's ModelDescription of it
+``vr``                 variable name -> value reference
+``fig6``               the paper's Fig. 6 scenario: constants, fmpy input signal, runs
+``make_valve``         factory of low-level instances (fmpy's FMU2Slave), freed at teardown
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+DEFAULT_FMU = REPO_ROOT / "target" / "fmu" / "PCFlowControlValve.fmu"
+MODEL_IDENTIFIER = "PCFlowControlValve"
+
+# fmpy's status codes (FMI 2.0).
+FMI2_OK, FMI2_WARNING, FMI2_DISCARD, FMI2_ERROR, FMI2_FATAL = range(5)
+
+
+def resolve_fmu_path() -> Path:
+    env = os.environ.get("FMU_PATH")
+    return Path(env) if env else DEFAULT_FMU
+
+
+@pytest.fixture(scope="session")
+def fmu_path() -> Path:
+    path = resolve_fmu_path()
+    if not path.is_file():
+        pytest.fail(
+            f"FMU not found: {path}\n"
+            "Build and pack it first: `make fmu` (cargo run --release -p fmu-pack), "
+            "or set FMU_PATH to a packed PCFlowControlValve.fmu.",
+            pytrace=False,
+        )
+    return path
+
+
+@pytest.fixture(scope="session")
+def fmu_dir(fmu_path: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    target = tmp_path_factory.mktemp("fmu")
+    extract(str(fmu_path), unzipdir=str(target))
+    return target
+
+
+@pytest.fixture(scope="session")
+def model_description(fmu_dir: Path):
+    return read_model_description(str(fmu_dir))
+
+
+@pytest.fixture(scope="session")
+def vr(model_description) -> dict[str, int]:
+    return {v.name: v.valueReference for v in model_description.modelVariables}
+
+
+# --------------------------------------------------------------------------- Fig. 6 scenario
+
+
+@dataclass(frozen=True)
+class Fig6:
+    """The paper's Fig. 6 test: inlet 2 -> 14 MPa gauge at 0 s, back to 2 MPa at 15 ms, outlet
+    at atmosphere, from the steady state with the default needle opening (15 L/min).
+    All pressures absolute: gauge + 101 325 Pa."""
+
+    fmu_dir: Path
+    h_c: float  # the FMU's start value of h_c
+
+    P_ATM = 101_325.0
+    P_LOW = 2e6 + 101_325.0
+    P_HIGH = 14e6 + 101_325.0
+    T_FALL = 15e-3
+    T_END = 30e-3
+    STEP = 1e-4
+    LPM = 1e-3 / 60.0  # 1 L/min in m3/s
+    Q0 = 15.0 * 1e-3 / 60.0  # 2.5e-4 m3/s
+    N_STEPS = 300  # T_END / STEP
+    N_FALL = 150  # communication step at which the inlet pressure falls
+
+    def input_signal(self) -> np.ndarray:
+        """fmpy input for the step.
+
+        fmpy holds the first row's value for any time at or before the first sample, so a jump
+        exactly at the start time would only take effect one communication step late. The row at
+        -1 ms puts the jump strictly inside the table: initialization sees 2 MPa (the value
+        before the event), the first doStep from 0 s sees 14 MPa (the value after it)."""
+        rows = [
+            (-1e-3, self.P_LOW),
+            (0.0, self.P_LOW),
+            (0.0, self.P_HIGH),
+            (self.T_FALL, self.P_HIGH),
+            (self.T_FALL, self.P_LOW),
+            (self.T_END, self.P_LOW),
+        ]
+        dtype = [("time", np.float64), ("p_u", np.float64), ("p_d", np.float64), ("h_c", np.float64)]
+        return np.array([(t, p, self.P_ATM, self.h_c) for t, p in rows], dtype=dtype)
+
+    def p_u_at_step(self, k: int) -> float:
+        """Inlet pressure during communication step k (from k*STEP to (k+1)*STEP)."""
+        return self.P_HIGH if k < self.N_FALL else self.P_LOW
+
+    def simulate(self, start_values: dict | None = None, output=("q_d", "q_u", "x", "v", "p_m", "p_c", "p_p")):
+        """The scenario through fmpy's simulate_fmu (Co-Simulation, 0.1 ms steps)."""
+        return simulate_fmu(
+            str(self.fmu_dir),
+            fmi_type="CoSimulation",
+            start_time=0.0,
+            stop_time=self.T_END,
+            step_size=self.STEP,
+            output_interval=self.STEP,
+            input=self.input_signal(),
+            start_values=dict(start_values or {}),
+            output=list(output),
+        )
+
+
+@pytest.fixture(scope="session")
+def fig6(fmu_dir: Path, model_description) -> Fig6:
+    start = {v.name: v.start for v in model_description.modelVariables}
+    return Fig6(fmu_dir=fmu_dir, h_c=float(start["h_c"]))
+
+
+# --------------------------------------------------------------------------- low-level instances
+
+
+class Valve:
+    """One FMU instance through fmpy's low-level FMU2Slave API, with the bookkeeping of the
+    communication time. Values are addressed by name."""
+
+    def __init__(self, fmu_dir: Path, md, instance_name: str):
+        self.md = md
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        self.types = {v.name: v.type for v in md.modelVariables}
+        self.slave = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=str(fmu_dir),
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName=instance_name,
+        )
+        self.slave.instantiate()
+        self.freed = False
+        self.t0 = 0.0  # start time
+        self.n = 0  # communication steps taken since initialization (all of one size)
+        self.t = 0.0  # current communication point, t0 + n * h
+
+    # values by name
+    def set(self, **values) -> None:
+        for name, value in values.items():
+            self._set(name, value)
+
+    def set_named(self, values: dict) -> None:
+        for name, value in values.items():
+            self._set(name, value)
+
+    def _set(self, name: str, value) -> None:
+        ref, kind = self.vr[name], self.types[name]
+        if kind == "Real":
+            self.slave.setReal([ref], [float(value)])
+        elif kind == "Integer":
+            self.slave.setInteger([ref], [int(value)])
+        elif kind == "Boolean":
+            self.slave.setBoolean([ref], [bool(value)])
+        else:
+            raise TypeError(f"{name}: unsupported type {kind}")
+
+    def get(self, name: str):
+        ref, kind = self.vr[name], self.types[name]
+        if kind == "Real":
+            return self.slave.getReal([ref])[0]
+        if kind == "Integer":
+            return self.slave.getInteger([ref])[0]
+        if kind == "Boolean":
+            return self.slave.getBoolean([ref])[0]
+        raise TypeError(f"{name}: unsupported type {kind}")
+
+    def get_reals(self, names) -> tuple:
+        return tuple(self.slave.getReal([self.vr[n] for n in names]))
+
+    # life cycle
+    def initialize(self, start_time: float = 0.0, **values) -> None:
+        """setupExperiment, enterInitializationMode, the given values, exitInitializationMode."""
+        self.slave.setupExperiment(startTime=start_time)
+        self.slave.enterInitializationMode()
+        self.set_named(values)
+        self.slave.exitInitializationMode()
+        self.t0 = self.t = start_time
+        self.n = 0
+
+    def position(self) -> tuple[int, float]:
+        """Where the instance is in time; saved beside an FMU state, given back to `seek`."""
+        return self.n, self.t
+
+    def seek(self, position: tuple[int, float]) -> None:
+        self.n, self.t = position
+
+    def step(self, h: float) -> None:
+        """One doStep from the current communication point (fmpy raises on error status)."""
+        self.slave.doStep(currentCommunicationPoint=self.t, communicationStepSize=h)
+        self.n += 1
+        self.t = self.t0 + self.n * h  # as a master computes it: no accumulated rounding
+
+    def free(self) -> None:
+        if not self.freed:
+            self.freed = True
+            self.slave.freeInstance()
+
+
+# Outputs recorded by the low-level runs (the states and both port flows).
+RECORDED = ("q_d", "q_u", "x", "v", "p_m", "p_c", "p_p")
+
+
+def fig6_init_values(fig6: Fig6) -> dict:
+    return {"p_u": fig6.P_LOW, "p_d": fig6.P_ATM, "h_c": fig6.h_c}
+
+
+def fig6_steps(valve: Valve, fig6: Fig6, count: int, names=RECORDED) -> list[tuple]:
+    """Takes `count` Fig. 6 communication steps from where the valve is (its step counter tells
+    the scenario's time), and returns the recorded outputs after each."""
+    out = []
+    for _ in range(count):
+        valve.set(p_u=fig6.p_u_at_step(valve.n))
+        valve.step(fig6.STEP)
+        out.append(valve.get_reals(names))
+    return out
+
+
+@pytest.fixture
+def make_valve(fmu_dir: Path, model_description) -> Callable[..., Valve]:
+    """Factory of low-level instances; all are freed when the test ends."""
+    made: list[Valve] = []
+    counter = iter(range(1_000_000))
+
+    def factory(name: str | None = None) -> Valve:
+        v = Valve(fmu_dir, model_description, name or f"valve{next(counter)}")
+        made.append(v)
+        return v
+
+    yield factory
+    for v in reversed(made):
+        v.free()
+
+
+@pytest.fixture
+def fig6_valve(make_valve, fig6) -> Callable[..., Valve]:
+    """Factory of instances initialized at the start of the Fig. 6 scenario; keyword arguments
+    are extra start values (parameters) set in initialization mode."""
+
+    def factory(name: str | None = None, **params) -> Valve:
+        v = make_valve(name)
+        values = dict(params)
+        values.update(fig6_init_values(fig6))
+        v.initialize(0.0, **values)
+        return v
+
+    return factory
+
+
+@pytest.fixture
+def run_fig6_steps(fig6):
+    """`run_fig6_steps(valve, count)`: `count` Fig. 6 steps from the valve's current step."""
+
+    def run(valve: Valve, count: int, names=RECORDED) -> list[tuple]:
+        return fig6_steps(valve, fig6, count, names)
+
+    return run
