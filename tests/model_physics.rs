@@ -200,8 +200,10 @@ fn adaptive_and_rk4_agree_on_fig6_and_tolerance_refinement_converges() {
     assert!(errors[1] < tol, "rtol 1e-6 error {:e}", errors[1]);
 }
 
-/// Flow at `dp_probe` on a slow ramp of the inlet pressure up to 14 MPa and back.
-fn ramp_flows(p: &Parameters, dp_probe: f64) -> (f64, f64) {
+/// Flow (m^3/s) at the inlet-outlet difference `dp_probe` (Pa), linearly interpolated between
+/// communication points, on a ramp of the inlet pressure from 2 to 14 MPa and back at
+/// `rate` (Pa/s).
+fn ramp_flows(p: &Parameters, dp_probe: f64, rate: f64) -> (f64, f64) {
     let mut v = Valve::new(*p).unwrap();
     let u0 = InputValues {
         p_u: FIG6_P_LOW,
@@ -209,21 +211,18 @@ fn ramp_flows(p: &Parameters, dp_probe: f64) -> (f64, f64) {
         h_c: h_c_15(),
     };
     v.initialize(0.0, u0, true, Branch::Rising).unwrap();
-    let rate = 12e6; // Pa/s: 1 s from 2 to 14 MPa, slow against the valve's ms dynamics.
     let (mut up, mut down) = (f64::NAN, f64::NAN);
     let dt = 1e-3;
+    let n = (12e6 / rate / dt).round() as usize;
     for dir in [1.0, -1.0] {
         v.set_input_rate(0, 1, dir * rate).unwrap();
-        for _ in 0..1000 {
-            let before = v.inputs().p_u - P_ATM;
+        for _ in 0..n {
+            let (dp0, q0) = (v.inputs().p_u - P_ATM, v.outputs().q_d);
             v.advance(dt).unwrap();
-            let after = v.inputs().p_u - P_ATM;
-            if (before - dp_probe) * (after - dp_probe) <= 0.0 {
-                if dir > 0.0 {
-                    up = v.outputs().q_d;
-                } else {
-                    down = v.outputs().q_d;
-                }
+            let (dp1, q1) = (v.inputs().p_u - P_ATM, v.outputs().q_d);
+            if (dp0 - dp_probe) * (dp1 - dp_probe) <= 0.0 && dp0 != dp1 {
+                let q = q0 + (q1 - q0) * (dp_probe - dp0) / (dp1 - dp0);
+                if dir > 0.0 { up = q } else { down = q }
             }
         }
     }
@@ -233,14 +232,17 @@ fn ramp_flows(p: &Parameters, dp_probe: f64) -> (f64, f64) {
 #[test]
 fn coulomb_friction_gives_hysteresis_and_none_without_it() {
     let mut p = defaults();
-    let (up, down) = ramp_flows(&p, 8e6);
-    assert!(
-        (up - down).abs() / FIG6_Q0 < 1e-3,
-        "F_c = 0: up {up} down {down}"
-    );
+    // 1.2 MPa/s: 10 s per leg, quasi-static against the valve's ms dynamics.
+    let rate = 1.2e6;
+    let (up, down) = ramp_flows(&p, 8e6, rate);
+    let h0 = (up - down).abs() / (up + down) * 100.0;
+    assert!(h0 < 0.01, "F_c = 0: up {up} down {down}, H = {h0} %");
     p.pc.F_c = 5.0;
-    let (up_f, down_f) = ramp_flows(&p, 8e6);
+    let (up_f, down_f) = ramp_flows(&p, 8e6, rate);
     let h = (up_f - down_f).abs() / (up_f + down_f) * 100.0;
     assert!(h > 0.1, "F_c = 5 N: up {up_f} down {down_f}, H = {h} %");
-    let _ = LPM;
+    assert!(
+        up_f > down_f,
+        "rising pressure stops the spool short: more flow on the way up"
+    );
 }

@@ -2,7 +2,7 @@
 //!
 //! The structs here are the storage; the list of variables, their value references, units and
 //! start values live in `modelDescription.xml` only. `build.rs` reads the XML and generates the
-//! value-reference accessors and [`Parameters::from_start_values`] onto these fields by the naming
+//! value-reference accessors and `Variables::start_values()` onto these fields by the naming
 //! convention: a parameter `group.name` is `params.group.name`, an input `name` is
 //! `inputs.name`, an output `name` (or `group.name`) is `outputs.name` (or `outputs.group.name`).
 //! Field names keep the paper's symbols (`D1` and `d1` are different diameters), hence the

@@ -565,7 +565,9 @@ impl<M: Fmi2Model> Instance<M> {
             let info = self.readable(name, VarType::Real, vr)?;
             *out = match self.model.get_real(vr) {
                 Ok(v) => v,
-                Err(e) => return self.fail(name, format_args!("{} cannot be read: {e}", info.name)),
+                Err(e) => {
+                    return self.fail(name, format_args!("{} cannot be read: {e}", info.name));
+                }
             };
         }
         Ok(Status::Ok)
@@ -583,7 +585,9 @@ impl<M: Fmi2Model> Instance<M> {
             let info = self.readable(name, VarType::Integer, vr)?;
             *out = match self.model.get_integer(vr) {
                 Ok(v) => v,
-                Err(e) => return self.fail(name, format_args!("{} cannot be read: {e}", info.name)),
+                Err(e) => {
+                    return self.fail(name, format_args!("{} cannot be read: {e}", info.name));
+                }
             };
         }
         Ok(Status::Ok)
@@ -601,7 +605,9 @@ impl<M: Fmi2Model> Instance<M> {
             let info = self.readable(name, VarType::Boolean, vr)?;
             *out = match self.model.get_boolean(vr) {
                 Ok(v) => v,
-                Err(e) => return self.fail(name, format_args!("{} cannot be read: {e}", info.name)),
+                Err(e) => {
+                    return self.fail(name, format_args!("{} cannot be read: {e}", info.name));
+                }
             };
         }
         Ok(Status::Ok)
@@ -619,7 +625,9 @@ impl<M: Fmi2Model> Instance<M> {
             let info = self.readable(name, VarType::String, vr)?;
             match self.model.get_string(vr) {
                 Ok(v) => strings.push(c_string_lossy(&v)),
-                Err(e) => return self.fail(name, format_args!("{} cannot be read: {e}", info.name)),
+                Err(e) => {
+                    return self.fail(name, format_args!("{} cannot be read: {e}", info.name));
+                }
             }
         }
         self.strings = strings;

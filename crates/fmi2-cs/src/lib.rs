@@ -45,6 +45,8 @@ pub mod model;
 pub mod resource;
 pub mod state_bytes;
 pub mod status;
+#[cfg(feature = "testing")]
+pub mod testing;
 pub mod variables;
 
 /// The FMI 2.0 C types and header typedefs (fmi-sys), as the exported functions use them.

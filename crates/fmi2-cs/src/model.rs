@@ -138,7 +138,9 @@ pub trait Fmi2Model: Clone + Send + 'static {
     /// The default refuses (the call returns `fmi2Error`): a model that declares Integer
     /// variables must implement it.
     fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
-        Err(format!("the model declares Integer variable {vr} but does not implement get_integer"))
+        Err(format!(
+            "the model declares Integer variable {vr} but does not implement get_integer"
+        ))
     }
 
     /// Sets the Integer variable `vr` (checked to be within `[min, max]`). The default refuses.
@@ -151,7 +153,9 @@ pub trait Fmi2Model: Clone + Send + 'static {
     /// Value of the Boolean variable `vr`. The default refuses, like
     /// [`Fmi2Model::get_integer`].
     fn get_boolean(&mut self, vr: u32) -> Result<bool, String> {
-        Err(format!("the model declares Boolean variable {vr} but does not implement get_boolean"))
+        Err(format!(
+            "the model declares Boolean variable {vr} but does not implement get_boolean"
+        ))
     }
 
     /// Sets the Boolean variable `vr`. The default refuses.
@@ -165,7 +169,9 @@ pub trait Fmi2Model: Clone + Send + 'static {
     /// [`Fmi2Model::get_integer`]. A NUL character inside the string is replaced by U+FFFD
     /// when it is handed to C.
     fn get_string(&mut self, vr: u32) -> Result<String, String> {
-        Err(format!("the model declares String variable {vr} but does not implement get_string"))
+        Err(format!(
+            "the model declares String variable {vr} but does not implement get_string"
+        ))
     }
 
     /// Sets the String variable `vr` (the layer checked that the C string is non-NULL and
