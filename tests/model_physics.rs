@@ -5,7 +5,7 @@ use pc_flow_control_valve::model::contact::Contact;
 use pc_flow_control_valve::model::equations::InputValues;
 use pc_flow_control_valve::model::geometry::Geometry;
 use pc_flow_control_valve::model::scenario::{
-    FIG6_P_LOW, FIG6_Q0, LPM, P_ATM, h_c_for_reference_flow, run_fig6,
+    FIG6_P_LOW, FIG6_Q0, P_ATM, h_c_for_reference_flow, run_fig6,
 };
 use pc_flow_control_valve::model::steady::{Branch, steady_state};
 use pc_flow_control_valve::model::{Parameters, Valve, Variables};
