@@ -40,27 +40,35 @@ pub fn vr(name: &str) -> u32 {
         .vr
 }
 
-/// The valve's shared library next to this test binary, built by cargo if missing.
+/// The valve's shared library built with this test binary, built by cargo if missing.
+///
+/// `cargo test` compiles the cdylib into `target/<profile>/deps/` next to the test binaries
+/// but does not copy it up to `target/<profile>/`: the copy there may be stale, so `deps/`
+/// comes first.
 pub fn library_path() -> PathBuf {
     static PATH: OnceLock<PathBuf> = OnceLock::new();
     PATH.get_or_init(|| {
         let exe = std::env::current_exe().unwrap();
-        let profile_dir = exe.parent().unwrap().parent().unwrap().to_path_buf();
+        let deps_dir = exe.parent().unwrap().to_path_buf();
+        let profile_dir = deps_dir.parent().unwrap().to_path_buf();
         let name = format!(
             "{}pc_flow_control_valve{}",
             std::env::consts::DLL_PREFIX,
             std::env::consts::DLL_SUFFIX
         );
-        let lib = profile_dir.join(&name);
-        if !lib.exists() {
-            let mut cmd = Command::new(env!("CARGO"));
-            cmd.args(["build", "--lib", "-p", "pc-flow-control-valve"]);
-            if profile_dir.file_name().is_some_and(|n| n == "release") {
-                cmd.arg("--release");
-            }
-            assert!(cmd.status().expect("cargo runs").success(), "building {name} failed");
+        if deps_dir.join(&name).exists() {
+            return deps_dir.join(&name);
         }
-        lib
+        let mut cmd = Command::new(env!("CARGO"));
+        cmd.args(["build", "--lib", "-p", "pc-flow-control-valve"]);
+        if profile_dir.file_name().is_some_and(|n| n == "release") {
+            cmd.arg("--release");
+        }
+        assert!(
+            cmd.status().expect("cargo runs").success(),
+            "building {name} failed"
+        );
+        profile_dir.join(&name)
     })
     .clone()
 }
@@ -108,20 +116,38 @@ impl Instance {
                 1,
             )
         };
-        if c.is_null() { Err(rec) } else { Ok(Self { c, rec, _callbacks: cb }) }
+        if c.is_null() {
+            Err(rec)
+        } else {
+            Ok(Self {
+                c,
+                rec,
+                _callbacks: cb,
+            })
+        }
     }
 
     /// An instance taken to step mode at `t0` with the given Real start values.
     pub fn initialized(name: &str, t0: f64, reals: &[(&str, f64)]) -> Self {
         let inst = Self::new(name);
         for (n, v) in reals {
-            assert_eq!(inst.set_real(n, *v), OK, "setting {n} = {v}: {:?}", inst.rec.all());
+            assert_eq!(
+                inst.set_real(n, *v),
+                OK,
+                "setting {n} = {v}: {:?}",
+                inst.rec.all()
+            );
         }
         // SAFETY: live instance.
         unsafe {
             assert_eq!((fmu().fmi2SetupExperiment)(inst.c, 0, 0.0, t0, 0, 0.0), OK);
             assert_eq!((fmu().fmi2EnterInitializationMode)(inst.c), OK);
-            assert_eq!((fmu().fmi2ExitInitializationMode)(inst.c), OK, "{:?}", inst.rec.all());
+            assert_eq!(
+                (fmu().fmi2ExitInitializationMode)(inst.c),
+                OK,
+                "{:?}",
+                inst.rec.all()
+            );
         }
         inst
     }
@@ -175,6 +201,9 @@ impl CStrings {
     pub fn new(items: &[&str]) -> Self {
         let owned: Vec<CString> = items.iter().map(|s| CString::new(*s).unwrap()).collect();
         let ptrs = owned.iter().map(|s| s.as_ptr()).collect();
-        Self { _owned: owned, ptrs }
+        Self {
+            _owned: owned,
+            ptrs,
+        }
     }
 }

@@ -368,13 +368,25 @@ impl<M: Fmi2Model> Instance<M> {
 
     /// The variable to set, or a logged error.
     fn settable(&mut self, func: &str, ty: VarType, vr: u32) -> Op<&'static VarInfo> {
+        self.settable_to(func, ty, vr, None)
+    }
+
+    /// As [`Self::settable`], naming the refused `value` in the message when there is one.
+    fn settable_to(
+        &mut self,
+        func: &str,
+        ty: VarType,
+        vr: u32,
+        value: Option<&dyn std::fmt::Display>,
+    ) -> Op<&'static VarInfo> {
         let found = self
             .index
             .find(ty, vr)
             .and_then(|v| checks::may_set(v, self.machine).map(|()| v));
-        match found {
-            Ok(v) => Ok(v),
-            Err(e) => self.fail(func, e),
+        match (found, value) {
+            (Ok(v), _) => Ok(v),
+            (Err(e), Some(x)) => self.fail(func, format_args!("{e} (value {x} refused)")),
+            (Err(e), None) => self.fail(func, e),
         }
     }
 
@@ -644,7 +656,7 @@ impl<M: Fmi2Model> Instance<M> {
         let name = m::SET_REAL.name;
         self.same_len(name, vrs.len(), values.len())?;
         for (&vr, &x) in vrs.iter().zip(values) {
-            let v = self.settable(name, VarType::Real, vr)?;
+            let v = self.settable_to(name, VarType::Real, vr, Some(&x))?;
             if let Err(e) = checks::check_real(v, x) {
                 return self.fail(name, e);
             }
@@ -668,7 +680,7 @@ impl<M: Fmi2Model> Instance<M> {
         let name = m::SET_INTEGER.name;
         self.same_len(name, vrs.len(), values.len())?;
         for (&vr, &x) in vrs.iter().zip(values) {
-            let v = self.settable(name, VarType::Integer, vr)?;
+            let v = self.settable_to(name, VarType::Integer, vr, Some(&x))?;
             if let Err(e) = checks::check_integer(v, x) {
                 return self.fail(name, e);
             }
@@ -691,8 +703,8 @@ impl<M: Fmi2Model> Instance<M> {
     pub(crate) fn op_set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Op<Status> {
         let name = m::SET_BOOLEAN.name;
         self.same_len(name, vrs.len(), values.len())?;
-        for &vr in vrs {
-            self.settable(name, VarType::Boolean, vr)?;
+        for (&vr, x) in vrs.iter().zip(values) {
+            self.settable_to(name, VarType::Boolean, vr, Some(x))?;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.known(VarType::Boolean, vr);
