@@ -240,17 +240,17 @@ more: losses in the ports and the lateral hole, or a larger preload, neither of 
 Table 1 or Eq. 1-14.
 
 **Hysteresis (Eq. 16).** Without friction the loop closes: H = {h.h_frictionless_pct:.4f} %,
-and {h.h_frictionless_half_rate_pct:.4f} % with the rate halved{rate_note}. Friction is not given in the
-paper, so F_c is fitted: {f8.f_c_n:.2f} N without the ring (wear ring only) gives the measured
-0.5 %, {f9.f_c_n:.2f} N with the O-ring and slipper gives 2.5 %. H is close to proportional to
-F_c (about {n_s:.2f} % per N at 15 L/min): friction moves the spool's force balance by ±F_c,
-and the metering drop, and with it the flow, by about ±F_c over the effective spool area. Since
-that does not depend on the flow, the model's H changes little with the reference flow (it is
-smaller at 2.7 L/min, where the spool rests on the right stop for part of the loop). This
-matches the O-ring's measured trend (H grows with the flow) but not the UHMW-PE ring's, whose
-H falls with the flow; the paper attributes that ring's behaviour to a gap between ring and
-sleeve, i.e. a friction (and flow-force) that changes with pressure, which a constant F_c
-cannot represent. The paper's own simulation had no hysteresis either.
+and {h.h_frictionless_half_rate_pct:.4f} % with the rate halved{rate_note}. Friction is not
+given in the paper, so F_c is fitted: {f8.f_c_n:.2f} N without the ring (wear ring only) gives
+the measured 0.5 %, {f9.f_c_n:.2f} N with the O-ring and slipper gives 2.5 %. H is close to
+proportional to F_c (about {n_s:.2f} % per N at 15 L/min): friction moves the spool's force
+balance by ±F_c, and the metering drop, and with it the flow, by about ±F_c over the effective
+spool area. Since that does not depend on the flow, the model's H changes little with the
+reference flow (it is smaller at 2.7 L/min, where the spool rests on the right stop for part of
+the loop). This matches the O-ring's measured trend (H grows with the flow) but not the UHMW-PE
+ring's, whose H falls with the flow; the paper attributes that ring's behaviour to a gap
+between ring and sleeve, i.e. a friction (and flow-force) that changes with pressure, which a
+constant F_c cannot represent. The paper's own simulation had no hysteresis either.
 
 **Dynamic response (Fig. 6).** The model reproduces the spike at the rise
 ({ref.rise.first_lpm:.1f} L/min at 30 µm: the spool is still open when the inlet jumps), the

@@ -41,10 +41,5 @@ def abs_pa(dp_gauge_pa):
 
 
 def ref_label(q_ref_lpm):
-    """Legend label and CSV suffix of a reference flow, e.g. `15 L/min`."""
+    """Legend label of a reference flow, e.g. `15 L/min`."""
     return f"{q_ref_lpm:g} L/min"
-
-
-def ref_key(q_ref_lpm):
-    """Column-name suffix of a reference flow, e.g. `q15` or `q2.7`."""
-    return f"q{q_ref_lpm:g}"
