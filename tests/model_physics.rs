@@ -246,3 +246,42 @@ fn coulomb_friction_gives_hysteresis_and_none_without_it() {
         "rising pressure stops the spool short: more flow on the way up"
     );
 }
+
+/// A slow pressure loop through the points where the spool leaves and reaches its left stop:
+/// every communication step succeeds with a handful of events at most (before the event
+/// margins of `contact.rs`, rounding noise of `x` around the stop read as impacts and a single
+/// 10 ms step hit the limit of 1000 events).
+#[test]
+fn slow_loops_through_the_left_stop_do_not_chatter() {
+    let start = Variables::start_values();
+    for (q_lpm, f_c) in [(10.0, 0.9), (15.0, 4.9), (15.0, 0.0)] {
+        let mut p = start.params;
+        p.pc.F_c = f_c;
+        let h_c = h_c_for_reference_flow(&p, q_lpm * 1e-3 / 60.0).unwrap();
+        let mut v = Valve::new(p).unwrap();
+        let u = InputValues {
+            p_u: P_ATM,
+            p_d: P_ATM,
+            h_c,
+        };
+        v.initialize(0.0, u, true, Branch::Rising).unwrap();
+        let rate = 14e6 / 40.0;
+        let mut most = 0;
+        for leg in [rate, -rate] {
+            v.set_input_rate(0, 1, leg).unwrap();
+            for _ in 0..4000 {
+                let before = v.stats().events;
+                v.advance(1e-2).unwrap();
+                most = most.max(v.stats().events - before);
+            }
+        }
+        assert!(
+            most <= 4,
+            "{q_lpm} L/min, F_c {f_c} N: {most} events in one 10 ms step"
+        );
+        assert!(
+            v.stats().events >= 2,
+            "the loop leaves and reaches the left stop"
+        );
+    }
+}

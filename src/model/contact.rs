@@ -6,6 +6,13 @@
 //! in a direction the mode allows. While moving, the friction sign is fixed by the mode
 //! (`dir = sgn v`), so the equations are smooth between events. Impacts on a stop are fully
 //! inelastic: no energy is gained and nothing chatters.
+//!
+//! Every event function carries a tiny margin ([`X_MARGIN_REL`], [`V_MARGIN_M_S`],
+//! [`F_MARGIN_N`]) so that it is strictly non-zero right after the switch that activates it.
+//! Without it a spool that breaks away from a stop starts with `x = 0`, `v = 0` exactly, and
+//! the dense output's rounding noise around zero (1e-20 m) reads as a new impact: found on a slow
+//! pressure rise at 10 L/min with `F_c = 0.9 N`, where each spurious impact reset the velocity and
+//! the step hit the event limit (`examples/stop_chatter.rs`, `tests/model_physics.rs`).
 
 use serde::{Deserialize, Serialize};
 
@@ -42,18 +49,29 @@ impl Contact {
     }
 }
 
+/// Stop margin relative to `pc.x_max`: an impact is registered when `x` passes the stop by this
+/// fraction of the stroke (1e-12 m for the default stroke); the position is then set on the stop.
+pub const X_MARGIN_REL: f64 = 1e-9;
+/// Velocity margin of a reversal, m/s (1e-9 of the nominal spool speed of 0.1 m/s).
+pub const V_MARGIN_M_S: f64 = 1e-10;
+/// Force margin of a break-away, N (about 1e-11 of the spring force, well above its rounding).
+pub const F_MARGIN_N: f64 = 1e-9;
+
 /// What one contact event function watches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ContactEvent {
-    /// `x` reaching the left stop (g = x).
+    /// `x` reaching the left stop (g = x + margin).
     HitLeft,
-    /// `x` reaching the right stop (g = x_max - x).
+    /// `x` reaching the right stop (g = x_max + margin - x).
     HitRight,
-    /// The velocity reversing (g = v), only with friction.
-    Reverse,
-    /// The net force overcoming friction toward +x (g = F - F_c).
+    /// The velocity reversing (g = dir v), only with friction; `dir` is the moving direction.
+    Reverse {
+        /// Sign of the velocity before the reversal.
+        dir: i8,
+    },
+    /// The net force overcoming friction toward +x (g = F_c + margin - F).
     BreakAwayRight,
-    /// The net force overcoming friction toward -x (g = -F - F_c).
+    /// The net force overcoming friction toward -x (g = F_c + margin + F).
     BreakAwayLeft,
 }
 
@@ -61,7 +79,8 @@ pub enum ContactEvent {
 pub fn active_events(contact: Contact, with_friction: bool) -> &'static [ContactEvent] {
     use ContactEvent::*;
     match (contact, with_friction) {
-        (Contact::Moving { .. }, true) => &[HitLeft, HitRight, Reverse],
+        (Contact::Moving { dir: 1 }, true) => &[HitLeft, HitRight, Reverse { dir: 1 }],
+        (Contact::Moving { .. }, true) => &[HitLeft, HitRight, Reverse { dir: -1 }],
         (Contact::Moving { .. }, false) => &[HitLeft, HitRight],
         (Contact::LeftStop, _) => &[BreakAwayRight],
         (Contact::RightStop, _) => &[BreakAwayLeft],
@@ -70,7 +89,9 @@ pub fn active_events(contact: Contact, with_friction: bool) -> &'static [Contact
 }
 
 /// Value of event function `e` at displacement `x_m` (m), velocity `v_m_s` (m/s) and net force
-/// `f_net_n` (N), for the right stop `x_max_m` and friction `f_c_n`.
+/// `f_net_n` (N), for the right stop `x_max_m` and friction `f_c_n`. Negative means the event
+/// has happened; each function is positive (by its margin) right after the switch into the mode
+/// that watches it.
 pub fn event_value(
     e: ContactEvent,
     x_m: f64,
@@ -79,23 +100,25 @@ pub fn event_value(
     x_max_m: f64,
     f_c_n: f64,
 ) -> f64 {
+    let x_margin = X_MARGIN_REL * x_max_m;
     match e {
-        ContactEvent::HitLeft => x_m,
-        ContactEvent::HitRight => x_max_m - x_m,
-        ContactEvent::Reverse => v_m_s,
-        ContactEvent::BreakAwayRight => f_net_n - f_c_n,
-        ContactEvent::BreakAwayLeft => -f_net_n - f_c_n,
+        ContactEvent::HitLeft => x_m + x_margin,
+        ContactEvent::HitRight => x_max_m + x_margin - x_m,
+        ContactEvent::Reverse { dir } => f64::from(dir) * v_m_s + V_MARGIN_M_S,
+        ContactEvent::BreakAwayRight => -(f_net_n - f_c_n - F_MARGIN_N),
+        ContactEvent::BreakAwayLeft => -(-f_net_n - f_c_n - F_MARGIN_N),
     }
 }
 
 /// The mode a spool at rest (v = 0) at `x_m` takes under net force `f_net_n`: it moves if the
-/// force overcomes friction in an allowed direction, otherwise it rests (on a stop or stuck).
+/// force overcomes friction (plus [`F_MARGIN_N`]) in an allowed direction, otherwise it rests
+/// (on a stop or stuck), so that the break-away functions of the resting mode start negative.
 pub fn mode_at_rest(x_m: f64, f_net_n: f64, x_max_m: f64, f_c_n: f64) -> Contact {
     let at_left = x_m <= 0.0;
     let at_right = x_m >= x_max_m;
-    if f_net_n > f_c_n && !at_right {
+    if f_net_n >= f_c_n + F_MARGIN_N && !at_right {
         Contact::Moving { dir: 1 }
-    } else if f_net_n < -f_c_n && !at_left {
+    } else if f_net_n <= -f_c_n - F_MARGIN_N && !at_left {
         Contact::Moving { dir: -1 }
     } else if at_left {
         Contact::LeftStop

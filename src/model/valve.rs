@@ -219,7 +219,7 @@ impl OdeSystem<N_STATES> for System<'_> {
             };
             let g = self.geo;
             match ev {
-                ContactEvent::HitLeft | ContactEvent::HitRight | ContactEvent::Reverse => {
+                ContactEvent::HitLeft | ContactEvent::HitRight | ContactEvent::Reverse { .. } => {
                     // A fully inelastic stop, or a velocity reversal: v = 0 and the force decides.
                     if ev == ContactEvent::HitLeft {
                         y[X] = 0.0;
