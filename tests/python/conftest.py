@@ -28,10 +28,6 @@ from fmpy.fmi2 import FMU2Slave
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_FMU = REPO_ROOT / "target" / "fmu" / "PCFlowControlValve.fmu"
-MODEL_IDENTIFIER = "PCFlowControlValve"
-
-# fmpy's status codes (FMI 2.0).
-FMI2_OK, FMI2_WARNING, FMI2_DISCARD, FMI2_ERROR, FMI2_FATAL = range(5)
 
 
 def resolve_fmu_path() -> Path:
