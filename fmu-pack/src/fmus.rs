@@ -16,4 +16,7 @@ pub struct FmuSpec {
 #[rustfmt::skip]
 pub const FMUS: &[FmuSpec] = &[
     FmuSpec { package: "pc-flow-control-valve", dir: ".", docs: "docs/fmu-documentation.md" },
+    FmuSpec { package: "piston-pump", dir: "fmus/piston-pump", docs: "fmus/piston-pump/documentation.md" },
+    FmuSpec { package: "needle-valve", dir: "fmus/needle-valve", docs: "fmus/needle-valve/documentation.md" },
+    FmuSpec { package: "accumulator", dir: "fmus/accumulator", docs: "fmus/accumulator/documentation.md" },
 ];

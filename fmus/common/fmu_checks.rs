@@ -1,0 +1,342 @@
+//! Checks that every rig FMU passes through its real shared library, as an importer loads it
+//! (`fmi2_cs::testing::LoadedFmu`): exactly the 34 `fmi2*` symbols are exported, every
+//! declared variable can be read and every parameter and input set, a wrong GUID is refused,
+//! and directional derivatives, FMU states and input derivatives work through the C ABI.
+//! Each FMU crate's `tests/fmu.rs` includes this file (`#[path]`) and calls it with its own
+//! [`Subject`].
+#![allow(dead_code)]
+
+use std::ffi::CString;
+use std::path::PathBuf;
+use std::process::Command;
+
+use fmi2_cs::sys;
+use fmi2_cs::testing::{FUNCTIONS, LoadedFmu, Recorder, callbacks, exported_symbols};
+use fmi2_cs::{Causality, VarInfo, VarType};
+
+const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
+
+/// The FMU crate under test.
+pub struct Subject {
+    /// Cargo package name (e.g. `piston-pump`).
+    pub package: &'static str,
+    /// `CARGO_MANIFEST_DIR` of the package.
+    pub manifest_dir: &'static str,
+    /// The generated GUID.
+    pub guid: &'static str,
+    /// The generated variable table.
+    pub variables: &'static [VarInfo],
+}
+
+impl Subject {
+    /// The package's cdylib next to the test executable (`cargo test` builds it with the
+    /// tests), built here with the same cargo and profile if it is missing.
+    pub fn library(&self) -> PathBuf {
+        let exe = std::env::current_exe().expect("test executable path");
+        let deps = exe.parent().expect("deps directory").to_path_buf();
+        let file = format!(
+            "{}{}{}",
+            std::env::consts::DLL_PREFIX,
+            self.package.replace('-', "_"),
+            std::env::consts::DLL_SUFFIX
+        );
+        let candidates = [deps.join(&file), deps.parent().unwrap().join(&file)];
+        if let Some(found) = candidates.iter().find(|p| p.is_file()) {
+            return found.clone();
+        }
+        let release = deps
+            .parent()
+            .unwrap()
+            .file_name()
+            .is_some_and(|n| n == "release");
+        let mut cmd = Command::new(env!("CARGO"));
+        cmd.args(["build", "--lib", "--manifest-path"])
+            .arg(format!("{}/Cargo.toml", self.manifest_dir));
+        if release {
+            cmd.arg("--release");
+        }
+        assert!(
+            cmd.status().expect("cargo runs").success(),
+            "building {} failed",
+            self.package
+        );
+        candidates
+            .into_iter()
+            .find(|p| p.is_file())
+            .unwrap_or_else(|| panic!("{file} not found near {}", deps.display()))
+    }
+
+    fn load(&self) -> LoadedFmu {
+        LoadedFmu::load(&self.library()).expect("the FMU library loads and resolves all functions")
+    }
+
+    fn var(&self, name: &str) -> &VarInfo {
+        self.variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("no variable {name}"))
+    }
+}
+
+/// An instance with its logger; freed on drop.
+pub struct Instance<'a> {
+    pub fmu: &'a LoadedFmu,
+    pub c: sys::fmi2Component,
+    pub rec: Box<Recorder>,
+    _cb: Box<sys::fmi2CallbackFunctions>,
+}
+
+impl<'a> Instance<'a> {
+    /// `fmi2Instantiate` with `guid`; `None` if it returned NULL (the recorder is returned to
+    /// show why).
+    pub fn new(fmu: &'a LoadedFmu, guid: &str) -> Result<Self, Vec<String>> {
+        let rec = Box::new(Recorder::default());
+        let cb = callbacks(Some(&rec));
+        let name = CString::new("rig-test").unwrap();
+        let guid = CString::new(guid).unwrap();
+        // SAFETY: valid strings and callbacks that outlive the instance (kept in the struct).
+        let c = unsafe {
+            (fmu.fmi2Instantiate)(
+                name.as_ptr(),
+                sys::fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &*cb,
+                0,
+                0,
+            )
+        };
+        if c.is_null() {
+            return Err(rec.all().into_iter().map(|r| r.message).collect());
+        }
+        Ok(Self {
+            fmu,
+            c,
+            rec,
+            _cb: cb,
+        })
+    }
+
+    pub fn get_real(&self, vr: u32) -> (sys::fmi2Status, f64) {
+        let mut x = f64::NAN;
+        // SAFETY: a live instance, one value reference, one output slot.
+        let s = unsafe { (self.fmu.fmi2GetReal)(self.c, &vr, 1, &mut x) };
+        (s, x)
+    }
+
+    pub fn set_real(&self, vr: u32, x: f64) -> sys::fmi2Status {
+        // SAFETY: as above.
+        unsafe { (self.fmu.fmi2SetReal)(self.c, &vr, 1, &x) }
+    }
+
+    pub fn get_boolean(&self, vr: u32) -> (sys::fmi2Status, sys::fmi2Boolean) {
+        let mut b: sys::fmi2Boolean = -1;
+        // SAFETY: as above.
+        let s = unsafe { (self.fmu.fmi2GetBoolean)(self.c, &vr, 1, &mut b) };
+        (s, b)
+    }
+
+    pub fn set_boolean(&self, vr: u32, b: sys::fmi2Boolean) -> sys::fmi2Status {
+        // SAFETY: as above.
+        unsafe { (self.fmu.fmi2SetBoolean)(self.c, &vr, 1, &b) }
+    }
+
+    /// setupExperiment(start 0), enterInitializationMode.
+    pub fn enter_initialization(&self) {
+        // SAFETY: a live instance.
+        unsafe {
+            assert_eq!(
+                (self.fmu.fmi2SetupExperiment)(self.c, 0, 0.0, 0.0, 0, 0.0),
+                OK
+            );
+            assert_eq!((self.fmu.fmi2EnterInitializationMode)(self.c), OK);
+        }
+    }
+
+    pub fn exit_initialization(&self) {
+        // SAFETY: a live instance.
+        assert_eq!(
+            unsafe { (self.fmu.fmi2ExitInitializationMode)(self.c) },
+            OK,
+            "{:?}",
+            self.rec.all()
+        );
+    }
+
+    pub fn do_step(&self, t: f64, h: f64) -> sys::fmi2Status {
+        // SAFETY: a live instance.
+        unsafe { (self.fmu.fmi2DoStep)(self.c, t, h, 1) }
+    }
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        // SAFETY: the instance is live and freed once.
+        unsafe { (self.fmu.fmi2FreeInstance)(self.c) };
+    }
+}
+
+/// `nm -D` shows exactly the 34 FMI 2.0 functions.
+pub fn exports_exactly_the_fmi2_functions(s: &Subject) {
+    let names = exported_symbols(&s.library()).expect("nm runs");
+    let mut expected: Vec<String> = FUNCTIONS.iter().map(|f| (*f).to_owned()).collect();
+    expected.sort();
+    assert_eq!(names, expected);
+}
+
+/// A GUID other than the model description's makes `fmi2Instantiate` return NULL, and the
+/// logger says why.
+pub fn a_wrong_guid_is_refused(s: &Subject) {
+    let fmu = s.load();
+    let wrong = "{00000000-0000-8000-8000-000000000000}";
+    assert_ne!(wrong, s.guid);
+    let messages = Instance::new(&fmu, wrong)
+        .err()
+        .expect("a wrong GUID is refused");
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains("GUID") || m.contains("guid")),
+        "{messages:?}"
+    );
+    assert!(Instance::new(&fmu, s.guid).is_ok());
+}
+
+/// In initialization mode every variable reads as a finite value (Booleans as 0 or 1); every
+/// parameter and input takes a value (its own, written back) and exactly they may be set;
+/// after initialization and `steps` steps of `h` seconds every variable still reads finite.
+pub fn every_variable_can_be_read_and_set(s: &Subject, h: f64, steps: usize) {
+    let fmu = s.load();
+    let inst = Instance::new(&fmu, s.guid).expect("instantiates");
+    inst.enter_initialization();
+    let read_all = |phase: &str| {
+        for v in s.variables {
+            match v.ty {
+                VarType::Real => {
+                    let (st, x) = inst.get_real(v.vr);
+                    assert_eq!(
+                        st,
+                        OK,
+                        "{phase}: reading {} failed: {:?}",
+                        v.name,
+                        inst.rec.all()
+                    );
+                    assert!(x.is_finite(), "{phase}: {} = {x}", v.name);
+                }
+                VarType::Boolean => {
+                    let (st, b) = inst.get_boolean(v.vr);
+                    assert_eq!(st, OK, "{phase}: reading {} failed", v.name);
+                    assert!(b == 0 || b == 1, "{phase}: {} = {b}", v.name);
+                }
+                other => panic!("{}: unexpected type {other:?}", v.name),
+            }
+        }
+    };
+    read_all("initialization mode");
+    let write_back = |inst: &Instance<'_>, v: &VarInfo| match v.ty {
+        VarType::Real => inst.set_real(v.vr, inst.get_real(v.vr).1),
+        _ => inst.set_boolean(v.vr, inst.get_boolean(v.vr).1),
+    };
+    let (settable, fixed): (Vec<&VarInfo>, Vec<&VarInfo>) = s
+        .variables
+        .iter()
+        .partition(|v| matches!(v.causality, Causality::Parameter | Causality::Input));
+    for v in settable {
+        assert_eq!(
+            write_back(&inst, v),
+            OK,
+            "setting {} failed: {:?}",
+            v.name,
+            inst.rec.all()
+        );
+    }
+    // A refused set puts the instance into the error state: one fresh instance each.
+    for v in fixed {
+        let other = Instance::new(&fmu, s.guid).expect("instantiates");
+        other.enter_initialization();
+        assert_ne!(
+            write_back(&other, v),
+            OK,
+            "{} ({:?}) must not be settable",
+            v.name,
+            v.causality
+        );
+    }
+    inst.exit_initialization();
+    read_all("after initialization");
+    for k in 0..steps {
+        assert_eq!(
+            inst.do_step(k as f64 * h, h),
+            OK,
+            "step {k}: {:?}",
+            inst.rec.all()
+        );
+    }
+    read_all("after the steps");
+    assert!(
+        inst.rec.violations().is_empty(),
+        "{:?}",
+        inst.rec.violations()
+    );
+}
+
+/// Through the C ABI: `output` reacts to `input` as the directional derivative says
+/// (against a finite difference of two instances), and an FMU state taken before a step with
+/// a ramped `input` gives the same output again when the step is repeated after restoring it.
+pub fn derivatives_and_states_through_the_c_abi(
+    s: &Subject,
+    input: &str,
+    value: f64,
+    output: &str,
+    h: f64,
+) {
+    let fmu = s.load();
+    let (u, y) = (s.var(input), s.var(output));
+    let start = |x: f64| {
+        let inst = Instance::new(&fmu, s.guid).expect("instantiates");
+        inst.enter_initialization();
+        assert_eq!(inst.set_real(u.vr, x), OK);
+        inst.exit_initialization();
+        inst
+    };
+    let a = start(value);
+    let mut dy = f64::NAN;
+    let seed = 1.0;
+    // SAFETY: a live instance, one unknown and one known.
+    let st = unsafe { (fmu.fmi2GetDirectionalDerivative)(a.c, &y.vr, 1, &u.vr, 1, &seed, &mut dy) };
+    assert_eq!(st, OK, "{:?}", a.rec.all());
+    let d = 1e-4 * value.abs().max(u.nominal);
+    let (hi, lo) = (start(value + d), start(value - d));
+    let fd = (hi.get_real(y.vr).1 - lo.get_real(y.vr).1) / (2.0 * d);
+    assert!(
+        (dy - fd).abs() <= 1e-4 * fd.abs().max(1e-30),
+        "d{output}/d{input}: directional {dy} vs finite difference {fd}"
+    );
+
+    // FMU state round trip with a ramped input.
+    let rate = value.abs().max(u.nominal) / h * 1e-2;
+    let order = 1;
+    let mut state: sys::fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: a live instance; the state pointer is written by the FMU and freed below.
+    unsafe {
+        assert_eq!(
+            (fmu.fmi2SetRealInputDerivatives)(a.c, &u.vr, 1, &order, &rate),
+            OK
+        );
+        assert_eq!((fmu.fmi2GetFMUstate)(a.c, &mut state), OK);
+    }
+    assert_eq!(a.do_step(0.0, h), OK, "{:?}", a.rec.all());
+    let first = a.get_real(y.vr).1;
+    let ramped = a.get_real(u.vr).1;
+    assert!((ramped - (value + rate * h)).abs() <= 1e-12 * ramped.abs().max(1.0));
+    // SAFETY: the state belongs to this instance.
+    unsafe {
+        assert_eq!((fmu.fmi2SetFMUstate)(a.c, state), OK);
+    }
+    assert_eq!(a.do_step(0.0, h), OK);
+    assert_eq!(a.get_real(y.vr).1.to_bits(), first.to_bits());
+    // SAFETY: freeing the state once.
+    unsafe {
+        assert_eq!((fmu.fmi2FreeFMUstate)(a.c, &mut state), OK);
+    }
+}
