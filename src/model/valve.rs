@@ -4,7 +4,8 @@
 use std::fmt;
 
 use stiff_ode::{
-    EventAction, Integrator, MAX_QUAD, OdeSystem, Radau5, Rk4, Settings, SolverError, Stats,
+    EventAction, Integrator, MAX_KEY, MAX_QUAD, OdeSystem, Radau5, Rk4, Settings, SolverError,
+    Stats,
 };
 
 use super::contact::{Contact, ContactEvent, active_events, event_value, mode_at_rest};
@@ -195,11 +196,23 @@ impl OdeSystem<N_STATES> for System<'_> {
     }
 
     fn events(&mut self, t: f64, y: &[f64; N_STATES], g: &mut [f64]) {
-        let e = self.eval(t, y);
         let contact = active_events(self.mode.contact, self.geo.f_c > 0.0);
+        // Only the break-away events need the net force (the full equations); the others watch
+        // x and v.
+        let needs_force = contact.iter().any(|ev| {
+            matches!(
+                ev,
+                ContactEvent::BreakAwayLeft | ContactEvent::BreakAwayRight
+            )
+        });
+        let f_net = if needs_force {
+            self.eval(t, y).f_net
+        } else {
+            0.0
+        };
         for (slot, value) in g.iter_mut().take(CONTACT_SLOTS).enumerate() {
             *value = contact.get(slot).map_or(INACTIVE, |ev| {
-                event_value(*ev, y[X], y[V], e.f_net, self.geo.x_max, self.geo.f_c)
+                event_value(*ev, y[X], y[V], f_net, self.geo.x_max, self.geo.f_c)
             });
         }
         for (i, &idx) in CHAMBERS.iter().enumerate() {
@@ -264,8 +277,49 @@ impl OdeSystem<N_STATES> for System<'_> {
         dq[Q_WORK] = e.work_rate;
     }
 
+    fn rhs_and_quadrature(
+        &mut self,
+        t: f64,
+        y: &[f64; N_STATES],
+        dydt: &mut [f64; N_STATES],
+        dq: &mut [f64],
+    ) -> bool {
+        let e = self.eval(t, y);
+        *dydt = e.dydt;
+        dq[Q_IN] = e.q_u;
+        dq[Q_OUT] = e.q_d;
+        dq[Q_WORK] = e.work_rate;
+        true
+    }
+
     fn time_invariant(&self) -> bool {
         self.rates.iter().all(|r| r[0] == 0.0 && r[1] == 0.0)
+    }
+
+    /// The inputs at `t`, their derivatives and the mode: everything the equations depend on
+    /// besides the state (the parameters are fixed for the life of a [`Valve`]). Two advances
+    /// continue each other exactly when the inputs were left on their declared polynomial.
+    fn continuation_key(&self, t: f64, key: &mut [f64; MAX_KEY]) -> bool {
+        let u = inputs_at(&self.u0, self.rates, self.t0, t);
+        *key = [0.0; MAX_KEY];
+        key[0] = u.p_u;
+        key[1] = u.p_d;
+        key[2] = u.h_c;
+        for (i, r) in self.rates.iter().enumerate() {
+            key[3 + 2 * i] = r[0];
+            key[4 + 2 * i] = r[1];
+        }
+        let m = *self.mode;
+        let (code, dir) = match m.contact {
+            Contact::Moving { dir } => (0.0, f64::from(dir)),
+            c => (f64::from(c.code()), 0.0),
+        };
+        key[9] = code;
+        key[10] = dir;
+        for (i, &cav) in m.cavitating.iter().enumerate() {
+            key[11 + i] = if cav { 1.0 } else { 0.0 };
+        }
+        true
     }
 }
 
@@ -285,6 +339,9 @@ impl Valve {
         let method = match s.method {
             1 => Method::Radau(Box::new(Radau5::new(Settings {
                 rtol: s.rtol,
+                // Keep the Jacobian while Newton contracts by 0.01 or better: on the Fig. 6 bench
+                // this takes 35 Jacobians instead of 93 at equal accuracy (docs/SOLVER.md).
+                jac_reuse_theta: 0.01,
                 ..Settings::default()
             }))),
             2 => {

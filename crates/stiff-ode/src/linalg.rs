@@ -67,9 +67,31 @@ impl std::ops::Div for C64 {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Singular;
 
+impl C64 {
+    /// `1 / self`: `conj / |self|^2` with one division where `|self|^2`
+    /// cannot over- or underflow, else Smith's algorithm.
+    #[inline]
+    pub fn recip(self) -> Self {
+        let m = self.re.abs().max(self.im.abs());
+        if m > 1e-150 && m < 1e150 {
+            let d = 1.0 / (self.re * self.re + self.im * self.im);
+            Self::new(self.re * d, -self.im * d)
+        } else if self.re.abs() >= self.im.abs() {
+            let r = self.im / self.re;
+            let d = 1.0 / (self.re + self.im * r);
+            Self::new(d, -r * d)
+        } else {
+            let r = self.re / self.im;
+            let d = 1.0 / (self.re * r + self.im);
+            Self::new(r * d, -d)
+        }
+    }
+}
+
 /// In-place LU factorisation `P A = L U` with partial (row) pivoting.
 ///
-/// On return `a` holds `U` on and above the diagonal and the multipliers of
+/// On return `a` holds `U` above the diagonal, the reciprocals `1 / u_kk` on
+/// the diagonal (so that solving needs no division), and the multipliers of
 /// `L` (unit diagonal) below it; `piv[k]` is the row swapped with row `k` at
 /// elimination step `k`.
 pub fn lu_real<const N: usize>(
@@ -79,8 +101,8 @@ pub fn lu_real<const N: usize>(
     for k in 0..N {
         let mut p = k;
         let mut best = a[k][k].abs();
-        for (i, row) in a.iter().enumerate().skip(k + 1) {
-            let v = row[k].abs();
+        for i in k + 1..N {
+            let v = a[i][k].abs();
             if v > best {
                 best = v;
                 p = i;
@@ -93,16 +115,14 @@ pub fn lu_real<const N: usize>(
         if p != k {
             a.swap(p, k);
         }
-        let pivot = a[k][k];
-        let (top, bottom) = a.split_at_mut(k + 1);
-        let rowk = &top[k];
-        for row in bottom.iter_mut() {
-            let m = row[k] / pivot;
+        let inv = 1.0 / a[k][k];
+        a[k][k] = inv;
+        let rowk = a[k];
+        for row in a[k + 1..].iter_mut() {
+            let m = row[k] * inv;
             row[k] = m;
-            if m != 0.0 {
-                for j in k + 1..N {
-                    row[j] -= m * rowk[j];
-                }
+            for (e, u) in row[k + 1..].iter_mut().zip(&rowk[k + 1..]) {
+                *e -= m * u;
             }
         }
     }
@@ -132,11 +152,12 @@ pub fn solve_real<const N: usize>(lu: &[[f64; N]; N], piv: &[usize; N], b: &mut 
         for j in i + 1..N {
             s -= lu[i][j] * b[j];
         }
-        b[i] = s / lu[i][i];
+        b[i] = s * lu[i][i];
     }
 }
 
-/// Complex version of [`lu_real`] (pivoting on the 1-norm of the entries).
+/// Complex version of [`lu_real`] (pivoting on the 1-norm of the entries;
+/// the diagonal holds `1 / u_kk`).
 pub fn lu_complex<const N: usize>(
     a: &mut [[C64; N]; N],
     piv: &mut [usize; N],
@@ -144,8 +165,8 @@ pub fn lu_complex<const N: usize>(
     for k in 0..N {
         let mut p = k;
         let mut best = a[k][k].abs1();
-        for (i, row) in a.iter().enumerate().skip(k + 1) {
-            let v = row[k].abs1();
+        for i in k + 1..N {
+            let v = a[i][k].abs1();
             if v > best {
                 best = v;
                 p = i;
@@ -158,16 +179,16 @@ pub fn lu_complex<const N: usize>(
         if p != k {
             a.swap(p, k);
         }
-        let pivot = a[k][k];
-        let (top, bottom) = a.split_at_mut(k + 1);
-        let rowk = &top[k];
-        for row in bottom.iter_mut() {
-            let m = row[k] / pivot;
-            row[k] = m;
-            if m.re != 0.0 || m.im != 0.0 {
-                for j in k + 1..N {
-                    row[j] = row[j] - m * rowk[j];
-                }
+        let inv = a[k][k].recip();
+        a[k][k] = inv;
+        let rowk = a[k];
+        for row in a[k + 1..].iter_mut() {
+            let x = row[k];
+            let (mr, mi) = (x.re * inv.re - x.im * inv.im, x.re * inv.im + x.im * inv.re);
+            row[k] = C64::new(mr, mi);
+            for (e, u) in row[k + 1..].iter_mut().zip(&rowk[k + 1..]) {
+                e.re -= mr * u.re - mi * u.im;
+                e.im -= mr * u.im + mi * u.re;
             }
         }
     }
@@ -190,21 +211,25 @@ pub fn solve_complex<const N: usize>(
         }
     }
     for i in 1..N {
-        let mut s = C64::new(re[i], im[i]);
+        let (mut sr, mut si) = (re[i], im[i]);
         for j in 0..i {
-            s = s - lu[i][j] * C64::new(re[j], im[j]);
+            let l = lu[i][j];
+            sr -= l.re * re[j] - l.im * im[j];
+            si -= l.re * im[j] + l.im * re[j];
         }
-        re[i] = s.re;
-        im[i] = s.im;
+        re[i] = sr;
+        im[i] = si;
     }
     for i in (0..N).rev() {
-        let mut s = C64::new(re[i], im[i]);
+        let (mut sr, mut si) = (re[i], im[i]);
         for j in i + 1..N {
-            s = s - lu[i][j] * C64::new(re[j], im[j]);
+            let u = lu[i][j];
+            sr -= u.re * re[j] - u.im * im[j];
+            si -= u.re * im[j] + u.im * re[j];
         }
-        let x = s / lu[i][i];
-        re[i] = x.re;
-        im[i] = x.im;
+        let d = lu[i][i];
+        re[i] = sr * d.re - si * d.im;
+        im[i] = sr * d.im + si * d.re;
     }
 }
 

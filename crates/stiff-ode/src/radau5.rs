@@ -8,11 +8,11 @@ use crate::events::{EventCounter, EventTracker, quad_on_dense};
 use crate::integrator::Integrator;
 use crate::linalg::{C64, lu_complex, lu_real, solve_complex, solve_real};
 use crate::radau_coeffs::RadauCoeffs;
-use crate::system::{MAX_QUAD, OdeSystem};
+use crate::system::{MAX_KEY, MAX_QUAD, OdeSystem};
 use crate::types::{Settings, SolverError, Stats, StepReport};
 use crate::warm::{WordReader, WordWriter};
 
-const MAGIC: u64 = 0x5241_4441_5535_0001; // "RADAU5", format 1
+const MAGIC: u64 = 0x5241_4441_5535_0002; // "RADAU5", format 2
 /// Step-size decrease limit per step (`h_new >= h / FAC_DEC`).
 const FAC_DEC: f64 = 5.0;
 /// Step-size increase limit per step (`h_new <= FAC_INC * h`).
@@ -25,6 +25,17 @@ const SAFETY: f64 = 0.9;
 const LU_REUSE_RATIO: f64 = 1e-3;
 /// Consecutive failed step attempts (Newton/singular) before giving up.
 const MAX_CONSECUTIVE_FAILURES: u32 = 12;
+/// The quadrature integrands of the last Newton iterate are reused for a
+/// step as they are if the last Newton update was at most this (in
+/// tolerance units), ...
+const QUAD_REUSE_DW: f64 = 0.01;
+/// ... or carried along that update with `d g / d y` of the last FD
+/// Jacobian if it was at most this (the error is then the update times the
+/// staleness of `d g / d y`, plus its square: within the tolerance).
+const QUAD_LINEARIZE_DW: f64 = 1.0;
+/// A step that would end within this fraction of its size past `t_end` is
+/// cut to end at `t_end` instead of going past it.
+const OVERSHOOT_MIN: f64 = 1e-3;
 
 /// State carried between steps and between `integrate` calls.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,8 +65,38 @@ struct Warm<const N: usize> {
     cont_t1: f64,
     cont_y1: [f64; N],
     cont_valid: bool,
+    /// Start time of the step whose collocation polynomial `cont` is
+    /// (`cont_t1 = cont_t0 + cont_h` up to rounding).
+    cont_t0: f64,
+    /// `d g / d y` of the quadrature integrands (rows) from the last FD
+    /// Jacobian, used to carry the integrands of the last Newton iterate to
+    /// the converged stages (valid if `gjac_valid`).
+    gjac: [[f64; N]; MAX_QUAD],
+    gjac_valid: bool,
+    /// Quadrature integrands at the nodes `0, c1, c2, 1` of that step (for
+    /// the dense output of the quadratures); `gq0_valid` for node 0.
+    gq: [[f64; MAX_QUAD]; 4],
+    gq0_valid: bool,
     /// No step accepted since reset/event (first-step heuristics apply).
     first: bool,
+    /// The step `[cont_t0, cont_t1]` went past the time the last call
+    /// returned, which answered from its dense output; the next continuing
+    /// call resumes it. `pend_q0`/`pend_q1` are the quadratures at its ends.
+    pend: bool,
+    pend_q0: [f64; MAX_QUAD],
+    pend_q1: [f64; MAX_QUAD],
+    /// What the last call returned (time, state, quadratures) and the
+    /// system's continuation key there (`ret_valid`: a key was given).
+    ret_valid: bool,
+    ret_t: f64,
+    ret_y: [f64; N],
+    ret_q: [f64; MAX_QUAD],
+    key: [f64; MAX_KEY],
+    /// `f` and the quadrature integrands at `(ret_t, ret_y)` (valid after a
+    /// quiescent interval of a time-invariant system).
+    f_end: [f64; N],
+    g_end: [f64; MAX_QUAD],
+    f_end_valid: bool,
 }
 
 impl<const N: usize> Warm<N> {
@@ -76,7 +117,23 @@ impl<const N: usize> Warm<N> {
             cont_t1: 0.0,
             cont_y1: [0.0; N],
             cont_valid: false,
+            cont_t0: 0.0,
+            gjac: [[0.0; N]; MAX_QUAD],
+            gjac_valid: false,
+            gq: [[0.0; MAX_QUAD]; 4],
+            gq0_valid: false,
             first: true,
+            pend: false,
+            pend_q0: [0.0; MAX_QUAD],
+            pend_q1: [0.0; MAX_QUAD],
+            ret_valid: false,
+            ret_t: 0.0,
+            ret_y: [0.0; N],
+            ret_q: [0.0; MAX_QUAD],
+            key: [0.0; MAX_KEY],
+            f_end: [0.0; N],
+            g_end: [0.0; MAX_QUAD],
+            f_end_valid: false,
         }
     }
 }
@@ -138,8 +195,9 @@ fn eval_cont<const N: usize>(cont: &[[f64; N]; 4], c: &[f64; 3], theta: f64, out
 
 /// Outcome of one step attempt.
 enum Attempt {
-    /// Converged; error norm and Newton iterations.
-    Done { err: f64, newt: u32 },
+    /// Converged; error norm, Newton iterations, and whether the stage
+    /// quadrature integrands of the last iterate may be used.
+    Done { err: f64, newt: u32, fused: bool },
     /// Newton failed or the matrix was singular; multiply h by this.
     Failed { hfac: f64 },
 }
@@ -188,20 +246,31 @@ impl<const N: usize> Radau5<N> {
 
     /// Evaluates the Jacobian at `(t, y)` (analytic or scaled forward
     /// differences using `f0 = f(t, y)`). Returns false if it is not finite.
+    ///
+    /// With finite differences, and `g0 = g(t, y)` given (`nq > 0`), the
+    /// quadrature integrands are differenced along (`warm.gjac`) where the
+    /// system gives them with the rhs.
+    #[allow(clippy::too_many_arguments)]
     fn compute_jac<S: OdeSystem<N> + ?Sized>(
         &mut self,
         sys: &mut S,
         t: f64,
         y: &[f64; N],
         f0: &[f64; N],
+        g0: Option<&[f64; MAX_QUAD]>,
+        nq: usize,
         scale: &[f64; N],
     ) -> bool {
         self.stats.jac_evals += 1;
         let mut jac = [[0.0; N]; N];
+        self.warm.gjac_valid = false;
         if !sys.jacobian(t, y, &mut jac) {
             let sq = f64::EPSILON.sqrt();
             let mut yp = *y;
             let mut fp = [0.0; N];
+            let mut gp = [0.0; MAX_QUAD];
+            let mut gjac = [[0.0; N]; MAX_QUAD];
+            let mut fused = g0.is_some() && nq > 0;
             for j in 0..N {
                 let yj = y[j];
                 let mut d = sq * scale[j].max(yj.abs());
@@ -212,12 +281,21 @@ impl<const N: usize> Radau5<N> {
                     d = sq;
                 }
                 yp[j] = yj + d;
-                sys.rhs(t, &yp, &mut fp);
+                fused &= sys.rhs_and_quadrature(t, &yp, &mut fp, &mut gp[..nq]);
                 self.stats.rhs_evals += 1;
                 yp[j] = yj;
                 for i in 0..N {
                     jac[i][j] = (fp[i] - f0[i]) / d;
                 }
+                if let (true, Some(g0)) = (fused, g0) {
+                    for k in 0..nq {
+                        gjac[k][j] = (gp[k] - g0[k]) / d;
+                    }
+                }
+            }
+            if fused && gjac.iter().all(|r| all_finite(r)) {
+                self.warm.gjac = gjac;
+                self.warm.gjac_valid = true;
             }
         }
         self.warm.jac = jac;
@@ -241,6 +319,8 @@ impl<const N: usize> Radau5<N> {
         retry_estimate: bool,
         rescue: bool,
         z: &mut [[f64; N]; 3],
+        nq: usize,
+        gs: &mut [[f64; MAX_QUAD]; 3],
     ) -> Attempt {
         let k = self.k;
         // Rescue mode (after repeated failures of this step): Newton may
@@ -291,12 +371,16 @@ impl<const N: usize> Radau5<N> {
         let mut newt = 0u32;
         let mut fs = [[0.0; N]; 3];
         let mut ys = [0.0; N];
+        let mut fused = false;
+        let mut last_dw = f64::INFINITY;
+        let mut z_prev = *z;
         while newt < maxit {
+            fused = nq > 0;
             for s in 0..3 {
                 for i in 0..N {
                     ys[i] = y0[i] + z[s][i];
                 }
-                sys.rhs(t + k.c[s] * h, &ys, &mut fs[s]);
+                fused &= sys.rhs_and_quadrature(t + k.c[s] * h, &ys, &mut fs[s], &mut gs[s][..nq]);
             }
             self.stats.rhs_evals += 3;
             self.stats.newton_iters += 1;
@@ -353,12 +437,14 @@ impl<const N: usize> Radau5<N> {
                 w[1][i] += r2[i];
                 w[2][i] += r3[i];
             }
+            z_prev = *z;
             for s in 0..3 {
                 for i in 0..N {
                     z[s][i] = k.t[s][0] * w[0][i] + k.t[s][1] * w[1][i] + k.t[s][2] * w[2][i];
                 }
             }
             newt += 1;
+            last_dw = dyno;
             if faccon * dyno <= kappa {
                 converged = true;
                 break;
@@ -409,9 +495,53 @@ impl<const N: usize> Radau5<N> {
         if err.is_nan() {
             err = f64::INFINITY;
         }
-        Attempt::Done { err, newt }
+        // The integrands were evaluated before the last Newton update: carry
+        // them to the converged stages with d g / d y (the error is second
+        // order in that small update), or, without it, use them only if the
+        // update was negligible against the tolerance.
+        let fused = if fused && last_dw <= QUAD_REUSE_DW {
+            true
+        } else if fused && self.warm.gjac_valid && last_dw <= QUAD_LINEARIZE_DW {
+            let gj = &self.warm.gjac;
+            for s in 0..3 {
+                for (q, row) in gj.iter().enumerate().take(nq) {
+                    let mut d = 0.0;
+                    for i in 0..N {
+                        d += row[i] * (z[s][i] - z_prev[s][i]);
+                    }
+                    gs[s][q] += d;
+                }
+            }
+            true
+        } else {
+            false
+        };
+        Attempt::Done { err, newt, fused }
     }
 
+    /// Whether a call from `(t0, y, quad)` continues the previous one (see
+    /// [`OdeSystem::continuation_key`]), and whether the system gives a key.
+    fn continuation<S: OdeSystem<N> + ?Sized>(
+        &self,
+        sys: &S,
+        t0: f64,
+        y: &[f64; N],
+        quad: &[f64; MAX_QUAD],
+        nq: usize,
+    ) -> (bool, bool) {
+        let mut key = [0.0; MAX_KEY];
+        let have_key = self.settings.continuation && sys.continuation_key(t0, &mut key);
+        let w = &self.warm;
+        let continuing = have_key
+            && w.ret_valid
+            && w.ret_t == t0
+            && w.key == key
+            && w.ret_y == *y
+            && w.ret_q[..nq] == quad[..nq];
+        (continuing, have_key)
+    }
+
+    #[allow(clippy::too_many_arguments)]
     fn run<S: OdeSystem<N> + ?Sized>(
         &mut self,
         sys: &mut S,
@@ -420,6 +550,8 @@ impl<const N: usize> Radau5<N> {
         quad: &mut [f64; MAX_QUAD],
         t_end: f64,
         rep: &mut StepReport,
+        continuing: bool,
+        have_key: bool,
     ) -> Result<(), SolverError> {
         let st = self.settings;
         let k = self.k;
@@ -429,17 +561,45 @@ impl<const N: usize> Radau5<N> {
         if !scale.iter().all(|s| s.is_finite() && *s > 0.0) {
             return Err(SolverError::InvalidInput("scale() must be finite and > 0"));
         }
+
+        if !continuing {
+            self.warm.pend = false;
+            self.warm.f_end_valid = false;
+        }
+        self.warm.ret_valid = false;
+
         let mut t = t0;
         let mut f0 = [0.0; N];
-        sys.rhs(t, y, &mut f0);
-        self.stats.rhs_evals += 1;
-        if !all_finite(&f0) {
-            return Err(SolverError::NonFinite { t });
+        let mut have_f0 = false;
+        if self.warm.pend {
+            // resume the step in progress (the caller has checked that
+            // t_end lies past its end)
+            self.warm.pend = false;
+            t = self.warm.cont_t1;
+            *y = self.warm.cont_y1;
+            *quad = self.warm.pend_q1;
+        } else if self.warm.f_end_valid {
+            f0 = self.warm.f_end;
+            have_f0 = true;
+        }
+        self.warm.f_end_valid = false;
+        // integrands at (t, y), where they come with the rhs
+        let mut g0 = [0.0; MAX_QUAD];
+        let mut g0_ok = false;
+        if !have_f0 {
+            g0_ok = sys.rhs_and_quadrature(t, y, &mut f0, &mut g0[..nq]) && nq > 0;
+            self.stats.rhs_evals += 1;
+            if !all_finite(&f0) {
+                return Err(SolverError::NonFinite { t });
+            }
+        } else if nq > 0 {
+            g0 = self.warm.g_end;
+            g0_ok = true;
         }
 
         // quiescent fast path
         if st.quiescent_threshold >= 0.0 && sys.time_invariant() {
-            let dt = t_end - t0;
+            let dt = t_end - t;
             let mut v = [0.0; N];
             let mut w = [0.0; N];
             for i in 0..N {
@@ -447,17 +607,26 @@ impl<const N: usize> Radau5<N> {
                 w[i] = st.rtol * (scale[i] + y[i].abs());
             }
             if wrms(&v, &w) <= st.quiescent_threshold {
+                let mut dq = [0.0; MAX_QUAD];
                 if nq > 0 {
-                    let mut dq = [0.0; MAX_QUAD];
-                    sys.quadrature(t0, y, &mut dq[..nq]);
+                    if g0_ok {
+                        dq = g0;
+                    } else {
+                        sys.quadrature(t, y, &mut dq[..nq]);
+                    }
                     for j in 0..nq {
                         quad[j] += dt * dq[j];
                     }
                 }
+                // time invariant and y unchanged: f and g at t_end are these
+                self.warm.f_end = f0;
+                self.warm.g_end = dq;
+                self.warm.f_end_valid = true;
                 self.warm.cont_valid = false;
                 self.stats.quiescent += 1;
                 rep.quiescent = true;
                 rep.t = t_end;
+                self.finish(sys, t_end, y, quad, have_key);
                 return Ok(());
             }
         }
@@ -469,19 +638,36 @@ impl<const N: usize> Radau5<N> {
         let mut failures = 0u32;
         let mut last_rejected = false;
         let mut z = [[0.0; N]; 3];
+        let mut gs = [[0.0; MAX_QUAD]; 3];
         let mut jac_fresh = false;
+        // Steps may go past t_end (answered from the dense output) only when
+        // calls are seen to continue each other; otherwise the last step is
+        // cut to end at t_end.
+        let mut may_overshoot = continuing;
 
         if self.warm.h <= 0.0 || !self.warm.h.is_finite() {
-            self.warm.h = self.initial_h(y, &f0, &scale, rtol, t_end - t0);
+            self.warm.h = self.initial_h(y, &f0, &scale, rtol, t_end - t);
+        } else if !continuing {
+            // A new start (inputs changed, e.g. a pressure jump): the carried
+            // h belongs to the old rhs. Cap it by the first-step estimate,
+            // which is small only where the state moves fast, so that the
+            // transient is not entered with a long stale step.
+            let h0 = self.initial_h(y, &f0, &scale, rtol, f64::INFINITY);
+            self.warm.h = self.warm.h.min(h0);
         }
         while t < t_end {
             let h_floor = st.h_min.max(16.0 * f64::EPSILON * t.abs());
             let mut h = self.warm.h.min(st.h_max);
             let h_unclipped = h;
             let mut last = false;
+            let mut over = false;
             if t + 1.0001 * h >= t_end {
-                h = t_end - t;
                 last = true;
+                if may_overshoot && t + (1.0 - OVERSHOOT_MIN) * h > t_end {
+                    over = true;
+                } else {
+                    h = t_end - t;
+                }
             }
             if h < h_floor && !last {
                 return Err(SolverError::StepTooSmall { t, h });
@@ -493,7 +679,7 @@ impl<const N: usize> Radau5<N> {
                 return Err(SolverError::TooManySteps { t });
             }
             if !self.warm.jac_valid || (self.warm.need_jac && !jac_fresh) {
-                if !self.compute_jac(sys, t, y, &f0, &scale) {
+                if !self.compute_jac(sys, t, y, &f0, g0_ok.then_some(&g0), nq, &scale) {
                     return Err(SolverError::NonFinite { t });
                 }
                 self.warm.need_jac = false;
@@ -503,7 +689,9 @@ impl<const N: usize> Radau5<N> {
             let outcome = if lu_ok || self.decompose(h) {
                 let retry = self.warm.first || last_rejected;
                 let rescue = failures >= 2;
-                self.attempt(sys, t, h, y, &f0, &scale, rtol, retry, rescue, &mut z)
+                self.attempt(
+                    sys, t, h, y, &f0, &scale, rtol, retry, rescue, &mut z, nq, &mut gs,
+                )
             } else {
                 Attempt::Failed { hfac: 0.5 }
             };
@@ -521,19 +709,19 @@ impl<const N: usize> Radau5<N> {
                     self.warm.have_hist = false;
                     last_rejected = true;
                 }
-                Attempt::Done { err, newt } => {
+                Attempt::Done { err, newt, fused } => {
                     let fac = SAFETY.min(
                         SAFETY * f64::from(2 * st.max_newton_iters + 1)
                             / f64::from(2 * st.max_newton_iters + newt),
                     );
-                    let ratio = err.powf(0.25) / fac; // h / h_new
+                    let ratio = err.sqrt().sqrt() / fac; // h / h_new
                     let mut quot = ratio.clamp(1.0 / FAC_INC, FAC_DEC);
                     if err < 1.0 {
                         failures = 0;
                         self.stats.accepted += 1;
                         if self.warm.have_hist {
                             let fgus = (self.warm.h_acc / h)
-                                * (err * err / self.warm.err_acc).powf(0.25)
+                                * (err * err / self.warm.err_acc).sqrt().sqrt()
                                 / SAFETY;
                             quot = quot.max(fgus.clamp(1.0 / FAC_INC, FAC_DEC));
                         }
@@ -541,18 +729,25 @@ impl<const N: usize> Radau5<N> {
                         self.warm.err_acc = err.max(1e-2);
                         self.warm.have_hist = true;
                         let mut h_new = (h / quot).min(st.h_max);
-                        if last && h < h_unclipped {
+                        if last && !over && h < h_unclipped {
                             // the step was cut to hit t_end: carry the larger
                             // size the controller allows, not the cut one
                             h_new = h_new.max(h_unclipped.min(h / ratio.max(1.0 / FAC_INC)));
                         } else if self.warm.h_lu == h && (1.0..=1.2).contains(&(h_new / h)) {
                             h_new = h; // keep the LU
                         }
-                        let t_new = if last { t_end } else { t + h };
+                        let t_new = if last && !over { t_end } else { t + h };
+                        // integrand at the step start: the end of the
+                        // previous step if this one continues it
+                        let g0_known = g0_ok || {
+                            let w = &self.warm;
+                            w.cont_valid && w.cont_t1 == t && w.cont_y1 == *y
+                        };
+                        let g_start = if g0_ok { g0 } else { self.warm.gq[3] };
                         self.set_cont(y, &z);
                         let q_start = *quad;
                         if nq > 0 {
-                            self.quad_step(sys, t, h, y, &z, quad, nq);
+                            self.quad_step(sys, t, h, y, &z, quad, nq, &mut gs, fused);
                         }
                         let mut y1 = [0.0; N];
                         for i in 0..N {
@@ -572,30 +767,68 @@ impl<const N: usize> Radau5<N> {
                         if self.warm.theta > st.jac_reuse_theta {
                             self.warm.need_jac = true;
                         }
-                        if let Some(loc) = loc {
-                            // truncate the step at the event
-                            *quad = q_start;
-                            quad_on_dense(sys, nq, t, loc.t - t, dense, quad);
-                            let stop = counter.handle(sys, &loc, y, &st)?;
-                            self.stats.events += u64::from(loc.fired.count_ones());
-                            t = loc.t;
-                            rep.events = counter.total;
-                            self.fresh_start(h.min(h_new));
-                            events.init(sys, t, y);
-                            if let Some(j) = stop {
-                                rep.stopped_by_event = Some(j);
-                                rep.t = t;
-                                return Ok(());
+                        self.warm.cont_valid = false;
+                        let t_before = t;
+                        match loc {
+                            Some(loc) if over && loc.t > t_end => {
+                                // The step went past t_end and has an event
+                                // after t_end: take a step cut at t_end
+                                // instead (the event is found next call).
+                                *quad = q_start;
+                                may_overshoot = false;
                             }
-                        } else {
-                            *y = y1;
-                            t = t_new;
-                            self.warm.cont_t1 = t;
-                            self.warm.cont_y1 = *y;
-                            self.warm.cont_valid = true;
+                            Some(loc) => {
+                                // truncate the step at the event
+                                *quad = q_start;
+                                quad_on_dense(sys, nq, t, loc.t - t, dense, quad);
+                                let stop = counter.handle(sys, &loc, y, &st)?;
+                                self.stats.events += u64::from(loc.fired.count_ones());
+                                t = loc.t;
+                                rep.events = counter.total;
+                                self.fresh_start(h.min(h_new));
+                                events.init(sys, t, y);
+                                if let Some(j) = stop {
+                                    rep.stopped_by_event = Some(j);
+                                    rep.t = t;
+                                    self.finish(sys, t, y, quad, have_key);
+                                    return Ok(());
+                                }
+                            }
+                            None => {
+                                let w = &mut self.warm;
+                                w.cont_t0 = t;
+                                w.cont_h = h;
+                                w.cont_t1 = t_new;
+                                w.cont_y1 = y1;
+                                w.cont_valid = true;
+                                if nq > 0 {
+                                    w.gq[1] = gs[0];
+                                    w.gq[2] = gs[1];
+                                    w.gq[3] = gs[2];
+                                    w.gq[0] = g_start;
+                                }
+                                w.gq0_valid = g0_known;
+                                if over {
+                                    // keep the step; answer t_end from it
+                                    if nq > 0 && !g0_known {
+                                        let mut dq = [0.0; MAX_QUAD];
+                                        sys.quadrature(t, y, &mut dq[..nq]);
+                                        self.warm.gq[0] = dq;
+                                        self.warm.gq0_valid = true;
+                                    }
+                                    self.warm.pend_q0 = q_start;
+                                    self.warm.pend_q1 = *quad;
+                                    self.pending_output(t_end, y, quad, nq);
+                                    self.warm.pend = true;
+                                    t = t_end;
+                                } else {
+                                    *y = y1;
+                                    t = t_new;
+                                }
+                            }
                         }
-                        if t < t_end {
-                            sys.rhs(t, y, &mut f0);
+                        if t < t_end && t != t_before {
+                            g0_ok = sys.rhs_and_quadrature(t, y, &mut f0, &mut g0[..nq]) && nq > 0;
                             self.stats.rhs_evals += 1;
                             if !all_finite(&f0) {
                                 return Err(SolverError::NonFinite { t });
@@ -614,7 +847,52 @@ impl<const N: usize> Radau5<N> {
             return Err(SolverError::NonFinite { t });
         }
         rep.t = t_end;
+        self.finish(sys, t_end, y, quad, have_key);
         Ok(())
+    }
+
+    /// Records what a successful call returns, for the continuation test of
+    /// the next call.
+    fn finish<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64; N],
+        quad: &[f64; MAX_QUAD],
+        have_key: bool,
+    ) {
+        let w = &mut self.warm;
+        w.ret_valid = have_key && sys.continuation_key(t, &mut w.key);
+        w.ret_t = t;
+        w.ret_y = *y;
+        w.ret_q = *quad;
+        if !w.ret_valid {
+            w.pend = false;
+            w.f_end_valid = false;
+        }
+    }
+
+    /// State and quadratures at `t` inside the pending step, from its dense
+    /// outputs (collocation polynomial; cubic interpolant of the integrands
+    /// on the nodes `0, c1, c2, 1`, integrated exactly).
+    fn pending_output(&self, t: f64, y: &mut [f64; N], quad: &mut [f64; MAX_QUAD], nq: usize) {
+        let w = &self.warm;
+        if t == w.cont_t1 {
+            *y = w.cont_y1;
+            *quad = w.pend_q1;
+            return;
+        }
+        let th = (t - w.cont_t0) / w.cont_h;
+        eval_cont(&w.cont, &self.k.c, th, y);
+        *quad = w.pend_q0;
+        let wq = self.k.quad_weights(th);
+        for j in 0..nq {
+            let mut acc = 0.0;
+            for (i, wi) in wq.iter().enumerate() {
+                acc += wi * w.gq[i][j];
+            }
+            quad[j] += w.cont_h * acc;
+        }
     }
 
     /// Stores the collocation polynomial of the step `y0 -> y0 + z_3` as
@@ -636,7 +914,8 @@ impl<const N: usize> Radau5<N> {
     }
 
     /// Adds the quadrature increment of an accepted step with the Radau
-    /// weights `b` on the stage values.
+    /// weights `b` on the stage values. `gs` holds the integrands at the
+    /// stages if `have` (reused from Newton), else they are evaluated there.
     #[allow(clippy::too_many_arguments)]
     fn quad_step<S: OdeSystem<N> + ?Sized>(
         &mut self,
@@ -647,18 +926,21 @@ impl<const N: usize> Radau5<N> {
         z: &[[f64; N]; 3],
         quad: &mut [f64; MAX_QUAD],
         nq: usize,
+        gs: &mut [[f64; MAX_QUAD]; 3],
+        have: bool,
     ) {
         let b = self.k.a[2];
         let mut acc = [0.0; MAX_QUAD];
-        let mut dq = [0.0; MAX_QUAD];
         let mut ys = [0.0; N];
         for s in 0..3 {
-            for i in 0..N {
-                ys[i] = y0[i] + z[s][i];
+            if !have {
+                for i in 0..N {
+                    ys[i] = y0[i] + z[s][i];
+                }
+                sys.quadrature(t + self.k.c[s] * h, &ys, &mut gs[s][..nq]);
             }
-            sys.quadrature(t + self.k.c[s] * h, &ys, &mut dq[..nq]);
             for j in 0..nq {
-                acc[j] += b[s] * dq[j];
+                acc[j] += b[s] * gs[s][j];
             }
         }
         for j in 0..nq {
@@ -719,12 +1001,25 @@ impl<const N: usize> Integrator<N> for Radau5<N> {
         if t_end == t0 {
             return Ok(rep);
         }
+        let nq = sys.n_quadratures().min(MAX_QUAD);
+        let (continuing, have_key) = self.continuation(sys, t0, y, quad, nq);
+        if continuing && self.warm.pend && t_end <= self.warm.cont_t1 {
+            // inside the step in progress: answer from its dense output
+            // (this cannot fail, so nothing needs saving)
+            self.pending_output(t_end, y, quad, nq);
+            self.warm.pend = t_end < self.warm.cont_t1;
+            self.stats.interpolated += 1;
+            rep.t = t_end;
+            self.finish(sys, t_end, y, quad, have_key);
+            return Ok(rep);
+        }
         let saved_warm = self.warm;
-        let saved_fac = self.fac;
         let rhs0 = self.stats.rhs_evals;
         let mut yc = *y;
         let mut qc = *quad;
-        let res = self.run(sys, t0, &mut yc, &mut qc, t_end, &mut rep);
+        let res = self.run(
+            sys, t0, &mut yc, &mut qc, t_end, &mut rep, continuing, have_key,
+        );
         rep.rhs_evals = self.stats.rhs_evals - rhs0;
         match res {
             Ok(()) => {
@@ -734,7 +1029,10 @@ impl<const N: usize> Integrator<N> for Radau5<N> {
             }
             Err(e) => {
                 self.warm = saved_warm;
-                self.fac = saved_fac;
+                // the LU factors are a deterministic function of (J, h_lu)
+                if self.warm.h_lu > 0.0 && !self.decompose(self.warm.h_lu) {
+                    self.warm.h_lu = 0.0;
+                }
                 Err(e)
             }
         }
@@ -785,6 +1083,26 @@ impl<const N: usize> Integrator<N> for Radau5<N> {
         o.fs(&w.cont_y1);
         o.b(w.cont_valid);
         o.b(w.first);
+        o.f(w.cont_t0);
+        for r in &w.gjac {
+            o.fs(r);
+        }
+        o.b(w.gjac_valid);
+        for r in &w.gq {
+            o.fs(r);
+        }
+        o.b(w.gq0_valid);
+        o.b(w.pend);
+        o.fs(&w.pend_q0);
+        o.fs(&w.pend_q1);
+        o.b(w.ret_valid);
+        o.f(w.ret_t);
+        o.fs(&w.ret_y);
+        o.fs(&w.ret_q);
+        o.fs(&w.key);
+        o.fs(&w.f_end);
+        o.fs(&w.g_end);
+        o.b(w.f_end_valid);
     }
 
     fn restore_warm(&mut self, words: &[u64]) -> Result<(), SolverError> {
@@ -816,7 +1134,30 @@ impl<const N: usize> Integrator<N> for Radau5<N> {
         r.fs(&mut w.cont_y1)?;
         w.cont_valid = r.b()?;
         w.first = r.b()?;
+        w.cont_t0 = r.f()?;
+        for row in w.gjac.iter_mut() {
+            r.fs(row)?;
+        }
+        w.gjac_valid = r.b()?;
+        for row in w.gq.iter_mut() {
+            r.fs(row)?;
+        }
+        w.gq0_valid = r.b()?;
+        w.pend = r.b()?;
+        r.fs(&mut w.pend_q0)?;
+        r.fs(&mut w.pend_q1)?;
+        w.ret_valid = r.b()?;
+        w.ret_t = r.f()?;
+        r.fs(&mut w.ret_y)?;
+        r.fs(&mut w.ret_q)?;
+        r.fs(&mut w.key)?;
+        r.fs(&mut w.f_end)?;
+        r.fs(&mut w.g_end)?;
+        w.f_end_valid = r.b()?;
         r.finish()?;
+        if w.pend && !(w.cont_valid && w.cont_h > 0.0) {
+            return Err(SolverError::BadWarmState("pending step without polynomial"));
+        }
         let saved = (self.warm, self.fac, self.stats);
         self.warm = w;
         if w.h_lu > 0.0 {

@@ -29,6 +29,9 @@ pub(crate) struct RadauCoeffs {
     pub e: [f64; 3],
     /// The Butcher matrix `A` (its last row is the weight vector `b`).
     pub a: [[f64; 3]; 3],
+    /// Monomial coefficients of the Lagrange basis on the nodes
+    /// `(0, c1, c2, 1)`: `l_i(s) = sum_k lag[i][k] s^k`.
+    pub lag: [[f64; 4]; 4],
 }
 
 #[derive(Clone, Copy)]
@@ -157,6 +160,27 @@ impl RadauCoeffs {
         for j in 0..3 {
             e[j] = (0..3).map(|i| m[i][j] * (bh[i] - b[i])).sum();
         }
+        // Lagrange basis on (0, c1, c2, 1) in monomial form
+        let nodes = [0.0, c[0], c[1], c[2]];
+        let mut lag = [[0.0; 4]; 4];
+        for (i, li) in lag.iter_mut().enumerate() {
+            let mut p = [1.0, 0.0, 0.0, 0.0];
+            let mut den = 1.0;
+            for (j, &nj) in nodes.iter().enumerate() {
+                if j == i {
+                    continue;
+                }
+                // p *= (s - nj)
+                for d in (0..4).rev() {
+                    let lower = if d > 0 { p[d - 1] } else { 0.0 };
+                    p[d] = lower - nj * p[d];
+                }
+                den *= nodes[i] - nj;
+            }
+            for d in 0..4 {
+                li[d] = p[d] / den;
+            }
+        }
         Self {
             c,
             gamma,
@@ -166,7 +190,24 @@ impl RadauCoeffs {
             ti,
             e,
             a,
+            lag,
         }
+    }
+
+    /// `int_0^theta l_i(s) ds` for the Lagrange basis on `(0, c1, c2, 1)`:
+    /// weights of the integrands at those nodes for the integral over the
+    /// first `theta` of a step.
+    pub fn quad_weights(&self, theta: f64) -> [f64; 4] {
+        let mut w = [0.0; 4];
+        for (wi, li) in w.iter_mut().zip(&self.lag) {
+            // Horner on sum_k li[k] theta^(k+1) / (k+1)
+            let mut acc = 0.0;
+            for d in (0..4).rev() {
+                acc = acc * theta + li[d] / (d + 1) as f64;
+            }
+            *wi = acc * theta;
+        }
+        w
     }
 }
 
@@ -194,6 +235,21 @@ mod tests {
         assert!((k.gamma - 3.637_834_252_744_496).abs() < 1e-12);
         assert!((k.alpha - 2.681_082_873_627_752).abs() < 1e-12);
         assert!((k.beta - 3.050_430_199_247_411).abs() < 1e-12);
+    }
+
+    #[test]
+    fn dense_quadrature_weights() {
+        let k = RadauCoeffs::new();
+        // exact for cubics: int_0^th s^m ds with integrands at the nodes
+        let nodes = [0.0, k.c[0], k.c[1], k.c[2]];
+        for th in [0.0, 0.1, 0.37, 0.8, 1.0] {
+            let w = k.quad_weights(th);
+            for m in 0..4 {
+                let got: f64 = (0..4).map(|i| w[i] * nodes[i].powi(m)).sum();
+                let want = th.powi(m + 1) / f64::from(m + 1);
+                assert!((got - want).abs() < 1e-14, "{th} {m}: {got} {want}");
+            }
+        }
     }
 
     #[test]

@@ -4,6 +4,8 @@
 pub const MAX_EVENTS: usize = 8;
 /// Maximum number of quadrature components a system may expose.
 pub const MAX_QUAD: usize = 4;
+/// Length of the key a system gives in [`OdeSystem::continuation_key`].
+pub const MAX_KEY: usize = 16;
 
 /// What the integrator should do after [`OdeSystem::handle_event`] returns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -79,6 +81,43 @@ pub trait OdeSystem<const N: usize> {
 
     /// Integrands `dq[k] = g_k(t, y)` for `k < n_quadratures()`.
     fn quadrature(&mut self, _t: f64, _y: &[f64; N], _dq: &mut [f64]) {}
+
+    /// The right-hand side and, where they come at no extra cost, the
+    /// quadrature integrands at the same point. Writes `f(t, y)` into `dydt`
+    /// and returns `true` if it also wrote `dq[k] = g_k(t, y)` for
+    /// `k < n_quadratures()` (`dq.len() == n_quadratures()`).
+    ///
+    /// The default calls [`rhs`](OdeSystem::rhs) only and returns `false`.
+    /// Override it when one evaluation gives both (the Radau Newton iteration
+    /// then reuses the integrands of its last iterate when that iterate is
+    /// within 1 % of the tolerance of the converged stages, saving the
+    /// quadrature evaluations of a step).
+    fn rhs_and_quadrature(
+        &mut self,
+        t: f64,
+        y: &[f64; N],
+        dydt: &mut [f64; N],
+        _dq: &mut [f64],
+    ) -> bool {
+        self.rhs(t, y, dydt);
+        false
+    }
+
+    /// Continuation key: describes everything besides `(t, y)` that `rhs`,
+    /// `events` and `quadrature` depend on from time `t` on (e.g. input
+    /// values at `t` and their derivatives, the discrete mode). Return
+    /// `false` (the default) if the system cannot say.
+    ///
+    /// At the end of a call the solver asks for the key at `t_end`; at the
+    /// start of the next call it asks for the key at `t0`. If both keys are
+    /// given and equal (`==` on every element), `t0` is the previous `t_end`,
+    /// and `y` and the quadratures are the values the previous call returned,
+    /// the two calls are one continuous integration: Radau5 then continues
+    /// the step in progress (it may step past `t_end` and answer from its
+    /// dense output) instead of restarting. Unused slots should be `0`.
+    fn continuation_key(&self, _t: f64, _key: &mut [f64; MAX_KEY]) -> bool {
+        false
+    }
 
     /// True if `rhs` and `events` do not depend on `t` over the interval being
     /// integrated (inputs held constant). Enables the quiescent fast path: a

@@ -44,6 +44,12 @@ pub struct Settings {
     /// Relative accuracy of located event times (default `1e-12`; relative to
     /// `max(|t|, h)`).
     pub event_time_rtol: f64,
+    /// Continue across calls where the system allows it (default `true`; see
+    /// [`OdeSystem::continuation_key`](crate::OdeSystem::continuation_key)):
+    /// Radau5 then lets its last step go past `t_end`, answers `t_end` from
+    /// the dense output, and resumes that step in the next call. `false`
+    /// makes every call end with a step cut at `t_end`.
+    pub continuation: bool,
 }
 
 impl Default for Settings {
@@ -60,6 +66,7 @@ impl Default for Settings {
             max_events_per_call: 1000,
             max_events_same_time: 50,
             event_time_rtol: 1e-12,
+            continuation: true,
         }
     }
 }
@@ -86,6 +93,10 @@ pub struct Stats {
     pub events: u64,
     /// Intervals taken by the quiescent fast path.
     pub quiescent: u64,
+    /// Calls answered entirely from the dense output of a step that an
+    /// earlier call took past its end (see
+    /// [`OdeSystem::continuation_key`](crate::OdeSystem::continuation_key)).
+    pub interpolated: u64,
 }
 
 /// Result of a successful `integrate` call.
