@@ -35,6 +35,7 @@ pub struct ValveFmu {
 
 /// What the model puts into serialized FMU state bytes.
 #[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct StateBytes {
     vars: Variables,
     start_time: f64,

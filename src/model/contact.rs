@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 /// The spool's contact mode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Contact {
     /// Moving freely; `dir` (+1 or -1) is the sign of the velocity, which sets the friction sign.
     Moving {

@@ -28,6 +28,7 @@ pub const CHAMBERS: [usize; 3] = [PM, PC, PP];
 
 /// The discrete part of the state: spool contact and, per chamber, whether it holds vapour.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Mode {
     /// Spool contact (moving, on a stop, stuck).
     pub contact: Contact,

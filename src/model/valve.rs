@@ -94,6 +94,7 @@ pub const MAX_LOGGED_SWITCHES: usize = 16;
 /// Everything that determines how a [`Valve`] continues, as plain data (for FMU state bytes).
 /// Restoring it with [`Valve::from_snapshot`] continues bit for bit.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ValveSnapshot {
     /// Parameters.
     pub params: Parameters,

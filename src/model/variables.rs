@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 /// Compensator spool (`pc.`): paper Table 1, Fig. 3, Eq. 1-10. Lengths in m, masses in kg.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PcParams {
     /// Sleeve bore of throttle 1, m.
     pub D1: f64,
@@ -56,6 +57,7 @@ pub struct PcParams {
 
 /// Viscous damper (`damper.`): two annular clearances and the damping chamber. SI units.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DamperParams {
     /// Diameter of the clearance between valve chamber and damping chamber, m.
     pub d_t: f64,
@@ -75,6 +77,7 @@ pub struct DamperParams {
 
 /// Metering needle (`meter.`). SI units.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MeterParams {
     /// Seat diameter, m.
     pub d_c: f64,
@@ -88,6 +91,7 @@ pub struct MeterParams {
 
 /// Fluid properties (`fluid.`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct FluidParams {
     /// Density, kg/m^3.
     pub rho: f64,
@@ -101,6 +105,7 @@ pub struct FluidParams {
 
 /// Numerical settings (`solver.`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SolverParams {
     /// Relative tolerance of the adaptive integrator, 1.
     pub rtol: f64,
@@ -114,6 +119,7 @@ pub struct SolverParams {
 
 /// Switches between the paper's printed equations and this project's readings (`model.`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ModelSwitches {
     /// Eq. 9 as printed (throttle-2 drop `p_m - p_d`) instead of `p_m - p_c`.
     pub eq9_literal: bool,
@@ -125,6 +131,7 @@ pub struct ModelSwitches {
 
 /// Initialization options (`init.`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct InitParams {
     /// Start from the steady state for the start inputs (else at rest, left stop, pressures `p_d`).
     pub steady: bool,
@@ -132,6 +139,7 @@ pub struct InitParams {
 
 /// Every parameter of the valve.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Parameters {
     /// Compensator spool.
     pub pc: PcParams,
@@ -151,6 +159,7 @@ pub struct Parameters {
 
 /// External inputs, held by the importer.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Inputs {
     /// Inlet pressure (absolute), Pa.
     pub p_u: f64,
@@ -162,6 +171,7 @@ pub struct Inputs {
 
 /// Everything the valve reports, recomputed from state and inputs.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Outputs {
     /// Flow out of the outlet port (Eq. 14), m^3/s.
     pub q_d: f64,
@@ -213,6 +223,7 @@ pub struct Outputs {
 
 /// All variables of the FMU: the target of the generated value-reference accessors.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Variables {
     /// Parameters (`causality="parameter"`).
     pub params: Parameters,
