@@ -13,10 +13,12 @@ Tolerances (docs/REPORT-METHOD.md explains them):
   the same relative tolerance on each needle opening. The static points come from the FMU's
   steady-state solver, which is far tighter than rtol; rtol is the accuracy the FMU claims,
   so a few rtol is what a changed but correct FMU may differ by.
-- dynamic: per curve, `DYNAMIC_SAFETY x` the largest difference between the rtol 1e-6 run
-  (the golden) and an rtol 1e-8 run, measured when the golden is written, plus a floor of
-  rtol x the curve's scale (15 L/min, x_max) so that a lucky tiny difference does not make
-  the bound unreachably tight.
+- dynamic: the golden curves are the model's solution at a tolerance far below what is
+  tested (`RTOL_TIGHT`), so they do not carry one integrator's particular error. The test runs
+  at `RTOL` and may differ from them by, per curve, `DYNAMIC_SAFETY x` the difference measured
+  when the golden is written, plus `FLOOR_PER_RTOL x RTOL x` the curve's scale (15 L/min,
+  x_max): any integrator whose global error stays within that many tolerances of the scale
+  passes (a changed but correct solver), a changed model does not.
 """
 
 import json
@@ -34,12 +36,14 @@ GOLDEN_DIR = REPO_ROOT / "tests" / "golden"
 STATIC_CSV = "static_characteristic.csv"
 DYNAMIC_CSV = "dynamic_response.csv"
 META_JSON = "golden.json"
-#: The integrator tolerance the golden curves are made and compared at.
+#: The integrator tolerance the tests run at.
 RTOL = 1e-6
-#: The tighter tolerance the dynamic bound is measured against.
-RTOL_TIGHT = 1e-8
+#: The tolerance the dynamic golden curves are made at (the model's solution, near exactly).
+RTOL_TIGHT = 1e-10
 STATIC_TOL_PER_RTOL = 5.0
 DYNAMIC_SAFETY = 10.0
+#: Global error, in tolerances of the curve's scale, that a correct integrator may show.
+FLOOR_PER_RTOL = 20.0
 #: Static golden grid, Pa (0 to 14 MPa in 0.25 MPa steps).
 STATIC_GRID_PA = np.linspace(0.0, 14e6, 57)
 
@@ -97,14 +101,15 @@ def write_golden(fmu, provenance, directory=GOLDEN_DIR, progress=lambda msg: Non
         dx = float(np.max(np.abs(d_cols[f"x_mm_{key}"] - tight[f"x_mm_{key}"])))
         measured[key] = {"q_lpm": dq, "x_mm": dx}
         bounds[key] = {
-            "q_lpm": DYNAMIC_SAFETY * dq + RTOL * q_scale_lpm,
-            "x_mm": DYNAMIC_SAFETY * dx + RTOL * x_scale_mm,
+            "q_lpm": DYNAMIC_SAFETY * dq + FLOOR_PER_RTOL * RTOL * q_scale_lpm,
+            "x_mm": DYNAMIC_SAFETY * dx + FLOOR_PER_RTOL * RTOL * x_scale_mm,
         }
-    header = [f"golden curves written by `python demo/run.py --write-golden`, rtol {RTOL:g}",
+    header = [f"golden curves written by `python demo/run.py --write-golden`, "
+              f"static: steady-state solver; dynamic: rtol {RTOL_TIGHT:g}",
               f"FMU sha256 {provenance.get('fmu_sha256', '?')}"]
     write_csv(directory / STATIC_CSV, s_cols,
               ["static flow (init.steady), outlet at atmosphere; dp gauge"] + header)
-    write_csv(directory / DYNAMIC_CSV, d_cols,
+    write_csv(directory / DYNAMIC_CSV, tight,
               ["Fig. 6 pulse, communication step 20 us"] + header)
     meta = {
         "provenance": provenance,
@@ -117,7 +122,8 @@ def write_golden(fmu, provenance, directory=GOLDEN_DIR, progress=lambda msg: Non
         "dynamic": {
             "rtol_tight": RTOL_TIGHT,
             "safety": DYNAMIC_SAFETY,
-            "rule": "safety x max|run(rtol) - run(rtol_tight)| + rtol x scale "
+            "rule": "golden = run(rtol_tight); bound = safety x max|run(rtol) - run(rtol_tight)| "
+                    f"+ {FLOOR_PER_RTOL:g} x rtol x scale "
                     f"(scale: {q_scale_lpm:g} L/min, {x_scale_mm:g} mm)",
             "measured": measured,
             "bound": bounds,
