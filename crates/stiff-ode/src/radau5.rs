@@ -25,14 +25,20 @@ const SAFETY: f64 = 0.9;
 const LU_REUSE_RATIO: f64 = 1e-3;
 /// Consecutive failed step attempts (Newton/singular) before giving up.
 const MAX_CONSECUTIVE_FAILURES: u32 = 12;
-/// The quadrature integrands of the last Newton iterate are reused for a
+/// The quadrature integrands of the last Newton iterate may be reused for a
 /// step as they are if the last Newton update was at most this (in
 /// tolerance units), ...
-const QUAD_REUSE_DW: f64 = 0.01;
+///
+/// Both are 0 (off): reusing them (0.01) or carrying them with `d g / d y`
+/// (1.0) saved about 5 % of the work on the Fig. 6 bench, but near zero flow
+/// (inlet at atmosphere, flows that are steep functions of the pressures)
+/// the valve's volume balance then drifted to ~100 rtol of the volume
+/// passed, against ~10 rtol with the integrands at the converged stages
+/// (tests/model_stress.rs). The quadratures are evaluated at the stages.
+const QUAD_REUSE_DW: f64 = 0.0;
 /// ... or carried along that update with `d g / d y` of the last FD
-/// Jacobian if it was at most this (the error is then the update times the
-/// staleness of `d g / d y`, plus its square: within the tolerance).
-const QUAD_LINEARIZE_DW: f64 = 1.0;
+/// Jacobian if it was at most this.
+const QUAD_LINEARIZE_DW: f64 = 0.0;
 /// A step that would end within this fraction of its size past `t_end` is
 /// cut to end at `t_end` instead of going past it.
 const OVERSHOOT_MIN: f64 = 1e-3;
@@ -705,6 +711,11 @@ impl<const N: usize> Radau5<N> {
                     if !jac_fresh {
                         self.warm.need_jac = true;
                     }
+                    // After repeated failures with a fresh Jacobian the step is
+                    // far too long for the nonlinearity (e.g. an orifice root
+                    // swept through zero within it): cut harder, so that the
+                    // failure budget spans many decades of h.
+                    let hfac = if failures >= 3 { hfac.min(0.1) } else { hfac };
                     self.warm.h = h * hfac;
                     self.warm.have_hist = false;
                     last_rejected = true;
@@ -832,6 +843,12 @@ impl<const N: usize> Radau5<N> {
                             self.stats.rhs_evals += 1;
                             if !all_finite(&f0) {
                                 return Err(SolverError::NonFinite { t });
+                            }
+                            if self.warm.first {
+                                // after an event: the new mode may start with a
+                                // fast transient that the old h would step over
+                                let h0 = self.initial_h(y, &f0, &scale, rtol, f64::INFINITY);
+                                self.warm.h = self.warm.h.min(h0);
                             }
                         }
                     } else {
