@@ -92,6 +92,48 @@ impl ValveFmu {
         Ok(())
     }
 
+    /// Refuses a step along which an input, extrapolated with the importer's derivatives
+    /// (`fmi2SetRealInputDerivatives`), would leave its declared `[min, max]`: the valve would
+    /// be driven outside the interface it declares, and `fmi2GetReal` would report the
+    /// out-of-range input after the step. Checks the end of the step and, for a second
+    /// derivative, the extremum inside it.
+    fn check_input_ramps(sim: &Valve, h: f64) -> Result<(), String> {
+        let u = sim.inputs();
+        let rates = sim.input_rates();
+        for (i, vr, x0) in [
+            (INPUT_P_U, vr::p_u, u.p_u),
+            (INPUT_P_D, vr::p_d, u.p_d),
+            (INPUT_H_C, vr::h_c, u.h_c),
+        ] {
+            let [r1, r2] = rates[i];
+            if r1 == 0.0 && r2 == 0.0 {
+                continue;
+            }
+            let Some(var) = table::VARIABLES
+                .iter()
+                .find(|v| v.vr == vr && v.ty == fmi2_cs::VarType::Real)
+            else {
+                continue;
+            };
+            let at = |tau: f64| x0 + tau * (r1 + 0.5 * tau * r2);
+            let extremum = if r2 != 0.0 { -r1 / r2 } else { h };
+            for tau in [h, extremum] {
+                if !(tau > 0.0 && tau <= h) {
+                    continue;
+                }
+                let x = at(tau);
+                if !(x >= var.min && x <= var.max) {
+                    return Err(format!(
+                        "{} would reach {x} {} {tau} s into the step along its derivatives, \
+                         outside its range [{}, {}]",
+                        var.name, var.unit, var.min, var.max
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn is_output(vr: u32) -> bool {
         table::VARIABLES
             .iter()
@@ -225,6 +267,11 @@ impl Fmi2Model for ValveFmu {
             .sim
             .as_mut()
             .ok_or_else(|| ModelError::error("the valve is not initialized"))?;
+        Self::check_input_ramps(sim, h).map_err(|e| {
+            ModelError::discard(format!(
+                "step from t = {t} s with h = {h} s: {e}; the state is as before the step"
+            ))
+        })?;
         let before = sim.stats();
         match sim.advance(h) {
             Ok(()) => {
