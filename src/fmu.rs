@@ -134,6 +134,48 @@ impl ValveFmu {
         Ok(())
     }
 
+    /// Checks a model rebuilt from state bytes against what `serialize_state` can have
+    /// written: every Real and Integer variable finite and inside its declared `[min, max]`,
+    /// the input derivatives and start time finite, and the simulation's parameters and inputs
+    /// those of the variables (the glue keeps them equal). Bytes that pass the layer's
+    /// checksum but not this were edited, and restoring them would make `fmi2GetReal` report
+    /// values that no sequence of calls can produce.
+    fn check_restored(&self) -> Result<(), String> {
+        for v in table::VARIABLES {
+            let x = match v.ty {
+                fmi2_cs::VarType::Real => self.vars.get_real(v.vr),
+                fmi2_cs::VarType::Integer => self.vars.get_integer(v.vr).map(f64::from),
+                _ => continue,
+            };
+            match x {
+                Some(x) if x.is_finite() && x >= v.min && x <= v.max => {}
+                Some(x) => {
+                    return Err(format!(
+                        "{} = {x} is not a finite value inside its range [{}, {}]",
+                        v.name, v.min, v.max
+                    ));
+                }
+                None => return Err(format!("{} has no value", v.name)),
+            }
+        }
+        if !self.start_time.is_finite()
+            || !self.pending_rates.iter().flatten().all(|r| r.is_finite())
+        {
+            return Err("start time or input derivatives not finite".to_owned());
+        }
+        if let Some(sim) = &self.sim {
+            let u = sim.inputs();
+            let i = &self.vars.inputs;
+            if [u.p_u, u.p_d, u.h_c] != [i.p_u, i.p_d, i.h_c] {
+                return Err("the simulation's inputs differ from the variables".to_owned());
+            }
+            if *sim.params() != self.vars.params {
+                return Err("the simulation's parameters differ from the variables".to_owned());
+            }
+        }
+        Ok(())
+    }
+
     fn is_output(vr: u32) -> bool {
         table::VARIABLES
             .iter()
@@ -380,11 +422,14 @@ impl Fmi2Model for ValveFmu {
             Some(snap) => Some(Valve::from_snapshot(snap).map_err(|e| e.to_string())?),
             None => None,
         };
-        Ok(Self {
+        let fmu = Self {
             vars: s.vars,
             sim,
             start_time: s.start_time,
             pending_rates: s.pending_rates,
-        })
+        };
+        fmu.check_restored()
+            .map_err(|e| format!("valve state bytes: {e}"))?;
+        Ok(fmu)
     }
 }
