@@ -18,7 +18,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Accumulator"
-  guid="{61e6e099-d21d-804d-8b5f-14dea46cb282}"
+  guid="{3c74fa8b-8aad-845b-98ee-caf12037bcdc}"
   description="Pressure node of the paper's test rig (Section 4.1, Fig. 7): the line between pump, bypass and test valve with the pump's gas-charged accumulator; compressible line volume plus polytropic gas above the precharge pressure, optionally with a linearly implicit outflow"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -160,8 +160,8 @@
     <!-- ================= gas. (1000..) ================= -->
     <!-- 11 -->
     <ScalarVariable name="gas.p_pre" valueReference="1000" causality="parameter" variability="fixed" initial="exact"
-        description="Precharge pressure of the accumulator, absolute (about 3 MPa gauge)">
-      <Real declaredType="Pressure" start="3.1e6" min="0"/>
+        description="Precharge pressure of the accumulator, absolute (1 MPa gauge: the accumulator damps the pump's ripple over the whole test range above it)">
+      <Real declaredType="Pressure" start="1.1e6" min="0"/>
     </ScalarVariable>
     <!-- 12 -->
     <ScalarVariable name="gas.V_0" valueReference="1001" causality="parameter" variability="fixed" initial="exact"

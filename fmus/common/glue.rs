@@ -24,6 +24,8 @@
 //! * **FMU state** is the model's plain data (JSON through serde), so a restored or
 //!   deserialized state continues bit for bit.
 
+#![forbid(unsafe_code)]
+
 use fmi2_cs::{Causality, Ctx, Fmi2Model, ModelError, VarInfo};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};

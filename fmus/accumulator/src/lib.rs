@@ -6,6 +6,8 @@
 //! with `stiff-ode`), [`fmu`] maps it onto the shared rig glue ([`glue`], on the generic
 //! `fmi2-cs` layer), and this file exports the 34 FMI functions.
 
+#![warn(missing_docs)]
+
 pub mod fmu;
 #[path = "../../common/glue.rs"]
 pub mod glue;

@@ -23,9 +23,9 @@
 //! the accumulator is taken as incompressible (its volume is at most `V_0`, against the line's
 //! hundreds of cm^3 it is negligible).
 //!
-//! Below the precharge pressure the node is the line alone: `C = line.V / beta` is 600 times
-//! smaller than just above it, and the node's time constant `C / dq_dp` drops to tens of
-//! microseconds against the valves. The state is `S` (not `p`), so the balance of volumes is
+//! Below the precharge pressure the node is the line alone: with the defaults `C = line.V /
+//! beta` is 2300 times smaller than just above it, and the node's time constant `C / dq_dp`
+//! drops to tens of microseconds against the valves. The state is `S` (not `p`), so the balance of volumes is
 //! exact: over every step `vol_in - vol_out = S(end) - S(start)`.
 //!
 //! # Integration over a communication step
@@ -37,6 +37,7 @@
 //! the root (monotone convergence).
 
 #![allow(non_snake_case)]
+#![forbid(unsafe_code)]
 
 use std::fmt;
 
@@ -488,7 +489,7 @@ mod tests {
         // balance, in one long step, without oscillation, even below precharge where the time
         // constant C/g is microseconds.
         let mut node = Node::new(&params()).unwrap();
-        let g = 1e-10;
+        let g = 2e-10;
         let p_atm = 101_325.0;
         let q_in = 1e-4;
         for _ in 0..20 {
@@ -502,6 +503,7 @@ mod tests {
             node.step(&u, [0.0; 3], 1e-2).unwrap();
         }
         let p_eq = p_atm + q_in / g;
+        assert!(p_eq < params().gas.p_pre, "the test is meant for the line alone");
         assert!(
             (node.pressure() / p_eq - 1.0).abs() < 1e-6,
             "{}",

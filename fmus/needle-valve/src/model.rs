@@ -32,6 +32,7 @@
 //! inputs, error far below the model's accuracy for ramps).
 
 #![allow(non_snake_case)]
+#![forbid(unsafe_code)]
 
 use std::f64::consts::PI;
 use std::fmt;

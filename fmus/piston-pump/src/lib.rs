@@ -5,6 +5,8 @@
 //! it onto the shared rig glue ([`glue`], on the generic `fmi2-cs` layer), and this file exports
 //! the 34 FMI functions.
 
+#![warn(missing_docs)]
+
 pub mod fmu;
 #[path = "../../common/glue.rs"]
 pub mod glue;

@@ -39,6 +39,7 @@
 //! integrated in closed form.
 
 #![allow(non_snake_case)]
+#![forbid(unsafe_code)]
 
 use std::f64::consts::{PI, TAU};
 use std::fmt;
