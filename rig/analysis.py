@@ -5,6 +5,7 @@ and the explicit stability limits of the coupling at an operating point.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -32,6 +33,7 @@ def flowmeter(t: np.ndarray, y: np.ndarray, window_s: float) -> np.ndarray:
     return np.convolve(y, kernel, mode="same") / np.convolve(np.ones_like(y), kernel, mode="same")
 
 
+@functools.lru_cache(maxsize=None)
 def pump_revolution_s() -> float:
     """One revolution of the pump at its default (rated) speed, s."""
     from rig.fmu import Slave

@@ -67,8 +67,10 @@ def fmu_path(model_identifier: str) -> Path:
 
 
 # fmpy formats the FMUs' variadic log calls in a native proxy that keeps ONE process-wide Python
-# logger. So there is one logger here, for the life of the process, which hands each message to
-# the Slave named by the instance name, and prints messages of other instances as fmpy would.
+# logger, the last one registered (fmpy's simulate_fmu registers its own, which dies with the
+# call). So there is one logger here, for the life of the process, which hands each message to
+# the Slave named by the instance name and prints messages of other instances as fmpy would; it
+# is registered again whenever a Slave is made (`_claim_logger`).
 _LOGS: dict[bytes, deque] = {}
 _NAMES = itertools.count()
 
@@ -81,11 +83,20 @@ def _dispatch(env: c_void_p, name: c_char_p, status: int, category: bytes, messa
         log.append((status, category.decode(errors="replace"), message.decode(errors="replace")))
 
 
+_LOGGER = fmi2CallbackLoggerTYPE(_dispatch)
 _CALLBACKS = fmi2CallbackFunctions()
-_CALLBACKS.logger = fmi2CallbackLoggerTYPE(_dispatch)
+_CALLBACKS.logger = _LOGGER
 _CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
 _CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
 addLoggerProxy(byref(_CALLBACKS))
+
+
+def _claim_logger() -> None:
+    """Makes ``_dispatch`` the proxy's Python logger again (through a scratch structure: the
+    proxy takes the logger from it and puts itself in its place)."""
+    scratch = fmi2CallbackFunctions()
+    scratch.logger = _LOGGER
+    addLoggerProxy(byref(scratch))
 
 
 @functools.lru_cache(maxsize=None)
@@ -118,6 +129,7 @@ class Slave:
             modelIdentifier=md.coSimulation.modelIdentifier,
             instanceName=self.name,
         )
+        _claim_logger()
         self.fmu.instantiate(callbacks=_CALLBACKS)
         self._c = self.fmu.component
         self._state = fmi2FMUstate() if retry_depth > 0 else None

@@ -110,7 +110,7 @@ class SteadyState:
         self.pump.initialize(setup.start_values(PUMP))
         self.valve.initialize({**setup.start_values(VALVE), "p_d": P_ATM})
         self.bypass.initialize({**setup.start_values(BYPASS), "p_d": P_ATM, "opening": 1.0})
-        v_disp, (n,) = self.pump.get("V_disp")[0], self.pump.get("n")
+        v_disp, n = self.pump.get("V_disp", "n")
         #: Mean displacement flow of the pump, m3/s.
         self.q_disp = v_disp * n / (2.0 * math.pi)
 

@@ -87,8 +87,7 @@ pub struct Instance<'a> {
 }
 
 impl<'a> Instance<'a> {
-    /// `fmi2Instantiate` with `guid`; `None` if it returned NULL (the recorder is returned to
-    /// show why).
+    /// `fmi2Instantiate` with `guid`; if it returned NULL, the messages the FMU logged.
     pub fn new(fmu: &'a LoadedFmu, guid: &str) -> Result<Self, Vec<String>> {
         let rec = Box::new(Recorder::default());
         let cb = callbacks(Some(&rec));
