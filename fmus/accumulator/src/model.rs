@@ -503,7 +503,10 @@ mod tests {
             node.step(&u, [0.0; 3], 1e-2).unwrap();
         }
         let p_eq = p_atm + q_in / g;
-        assert!(p_eq < params().gas.p_pre, "the test is meant for the line alone");
+        assert!(
+            p_eq < params().gas.p_pre,
+            "the test is meant for the line alone"
+        );
         assert!(
             (node.pressure() / p_eq - 1.0).abs() < 1e-6,
             "{}",
