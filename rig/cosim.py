@@ -24,7 +24,7 @@ from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
 from rig.fmu import P_ATM, Slave, fmu_path
-from rig.system import BYPASS, NODE, PUMP, VALVE, Opening, RigSetup, SteadyState
+from rig.system import BYPASS, NODE, PUMP, VALVE, Opening, Rig, RigSetup, SteadyState
 
 #: libcosim counts time in nanoseconds.
 NS = 1_000_000_000
@@ -153,8 +153,6 @@ def _columns(rows) -> dict[str, np.ndarray]:
 
 def _start_row(setup: RigSetup, p0: float, s0: float) -> dict[str, float]:
     """The values at t = 0 (the steady state the run starts from), from fresh instances."""
-    from rig.system import Rig
-
     with Rig(setup, s0, tag="cosim.start") as rig:
         q_pump, vol_pump = rig.pump.get("q", "vol")
         q_u, q_d, x, vol_u, vol_d, vol_vs = rig.valve.get("q_u", "q_d", "x", "vol_u", "vol_d", "vol_stored")

@@ -48,7 +48,7 @@ import numpy as np
 from fmpy.fmi1 import FMICallException
 
 from rig.fmu import P_ATM
-from rig.system import Rig, RigSetup
+from rig.system import Opening, Operator, Rig, RigSetup
 
 SCHEMES = ("zoh-lc", "zoh", "extrap", "jacobian")
 
@@ -114,7 +114,7 @@ class Master:
         self.h = h
         self.conserve = scheme == "jacobian" if conserve is None else conserve
 
-    def run(self, t_end: float, opening, record_every: int = 1) -> Trace:
+    def run(self, t_end: float, opening: Opening | Operator, record_every: int = 1) -> Trace:
         """Runs from the steady state at the bypass opening at the start to ``t_end`` and
         records every ``record_every``-th communication point. ``opening(t, p)`` gives the
         bypass opening and its rate for the step from ``t`` at node pressure ``p`` (a schedule
@@ -126,7 +126,7 @@ class Master:
         finally:
             rig.free()
 
-    def _run(self, rig: Rig, t_end: float, opening: Opening, record_every: int) -> Trace:
+    def _run(self, rig: Rig, t_end: float, opening: Opening | Operator, record_every: int) -> Trace:
         h = self.h
         n_steps = int(round(t_end / h))
         pump, node, bypass, valve = rig.pump, rig.node, rig.bypass, rig.valve
@@ -150,59 +150,42 @@ class Master:
 
         rows: list[tuple] = []
 
-        def record(t, p, s, q_pump, vol_pump, v, q_bp, vol_bp, g, vol_node):
-            q_u, q_d, x, vol_u, vol_d, vol_vs = v
-            rows.append((t, p, s, q_pump, q_u, q_d, q_bp, x, g, vol_pump, vol_u, vol_d, vol_vs, vol_bp, vol_node))
-
         def step(slave, t):
             try:
                 slave.step(t, h)
             except FMICallException:
                 raise CouplingFailure(t, slave.name, "; ".join(slave.messages(2)[-2:])) from None
 
+        def read_flows():
+            return pump_out(), valve_out(), bypass_out()
+
         failure = None
         wall = time.perf_counter()
-        # libcosim order: the outputs of the initialization, passed on before the first step.
+        # The outputs of the initialization (consistent: the node's flows were set from them).
         p, vol_node = node_out()
-        q_pump, vol_pump = pump_out()
-        v = valve_out()
-        q_bp, vol_bp = bypass_out()
+        (q_pump, vol_pump), v, (q_bp, vol_bp) = read_flows()
         correction = 0.0  # volume-conserving correction of the node's inflow, m3/s
         k = 0
         try:
-            for k in range(n_steps):
+            for k in range(n_steps + 1):
                 t = k * h
-                if self.scheme == "zoh-lc":
-                    s, s_dot = opening(t, p)
-                    pump_in([p])
-                    valve_in([p])
-                    bypass_in([p, s])
-                    node_in([q_pump, v[0], q_bp, 0.0])
-                    if k % record_every == 0:
-                        record(t, p, s, q_pump, vol_pump, v, q_bp, vol_bp, 0.0, vol_node)
-                    for slave in rig.slaves:
-                        step(slave, t)
+                if self.scheme != "zoh-lc":
+                    # Consistent point: the node's pressure, then the flows at that pressure.
+                    # (zoh-lc passes on what was read right after the last step.)
                     p, vol_node = node_out()
-                    q_pump, vol_pump = pump_out()
-                    v = valve_out()
-                    q_bp, vol_bp = bypass_out()
-                    continue
-
-                p, vol_node = node_out()
                 s, s_dot = opening(t, p)
                 pump_in([p])
                 valve_in([p])
                 bypass_in([p, s])
-                q_pump, vol_pump = pump_out()
-                v = valve_out()
-                q_bp, vol_bp = bypass_out()
-                g = 0.0
-                if self.scheme == "jacobian":
-                    g = valve_g() + bypass_g()
+                if self.scheme != "zoh-lc":
+                    (q_pump, vol_pump), v, (q_bp, vol_bp) = read_flows()
+                g = valve_g() + bypass_g() if self.scheme == "jacobian" else 0.0
                 if k % record_every == 0:
-                    record(t, p, s, q_pump, vol_pump, v, q_bp, vol_bp, g, vol_node)
+                    rows.append((t, p, s, q_pump, *v[:2], q_bp, v[2], g, vol_pump, *v[3:], vol_bp, vol_node))
+                if k == n_steps:
+                    break
 
-                if self.scheme in ("zoh", "extrap"):
+                if self.scheme != "jacobian":
                     node_in([q_pump, v[0], q_bp, 0.0])
                     if self.scheme == "extrap":
                         # The node's pressure on a ramp into the three FMUs it feeds, and the
@@ -217,13 +200,15 @@ class Master:
                         node_rates([pump_q_dot()[0], 0.0, 0.0])
                     for slave in rig.slaves:
                         step(slave, t)
+                    if self.scheme == "zoh-lc":
+                        p, vol_node = node_out()
+                        (q_pump, vol_pump), v, (q_bp, vol_bp) = read_flows()
                     continue
 
                 # jacobian: pump, then the linearly implicit node, then the valves on the ramp.
                 step(pump, t)
-                (vol_pump_end,) = pump_out()[1:]
-                q_pump_mean = (vol_pump_end - vol_pump) / h
-                node_in([q_pump_mean + correction, v[0], q_bp, g])
+                vol_pump_end = pump_out()[1]
+                node_in([(vol_pump_end - vol_pump) / h + correction, v[0], q_bp, g])
                 step(node, t)
                 p_end, vol_node_end = node_out()
                 ramp = (p_end - p) / h
@@ -232,27 +217,9 @@ class Master:
                 step(valve, t)
                 step(bypass, t)
                 if self.conserve:
-                    vol_u_end = valve_out()[3]
-                    (vol_bp_end,) = bypass_out()[1:]
-                    actual = (vol_pump_end - vol_pump) - (vol_u_end - v[3]) - (vol_bp_end - vol_bp)
+                    actual = (vol_pump_end - vol_pump) - (valve_out()[3] - v[3]) - (bypass_out()[1] - vol_bp)
                     taken = vol_node_end - vol_node - correction * h
                     correction = (actual - taken) / h
-                p = p_end
-            else:
-                k = n_steps
-                t = n_steps * h
-                if self.scheme != "zoh-lc":
-                    p, vol_node = node_out()
-                s, _ = opening(t, p)
-                if self.scheme != "zoh-lc":
-                    pump_in([p])
-                    valve_in([p])
-                    bypass_in([p, s])
-                    q_pump, vol_pump = pump_out()
-                    v = valve_out()
-                    q_bp, vol_bp = bypass_out()
-                if n_steps % record_every == 0:
-                    record(t, p, s, q_pump, vol_pump, v, q_bp, vol_bp, 0.0, vol_node)
         except CouplingFailure as e:
             failure = e
         wall = time.perf_counter() - wall
