@@ -285,3 +285,35 @@ fn slow_loops_through_the_left_stop_do_not_chatter() {
         );
     }
 }
+
+/// An input jump that puts a resting spool past its break-away force at the start of a step
+/// moves it: the event functions only see sign changes inside a step, so the mode must be
+/// settled when the step starts (the rig found the spool left on its stop, unregulated, at
+/// 0.76 MPa and 16.5 L/min).
+#[test]
+fn an_input_jump_past_break_away_moves_a_resting_spool() {
+    let start = Variables::start_values();
+    for f_c in [0.0, 5.0] {
+        let mut p = start.params;
+        p.pc.F_c = f_c;
+        let mut v = Valve::new(p).unwrap();
+        let u = InputValues {
+            p_u: P_ATM + 0.2e6,
+            p_d: P_ATM,
+            h_c: start.inputs.h_c,
+        };
+        v.initialize(0.0, u, true, Branch::Centre).unwrap();
+        assert_eq!(v.mode().contact, Contact::LeftStop);
+        v.set_inputs(InputValues {
+            p_u: P_ATM + 8e6,
+            ..u
+        })
+        .unwrap();
+        for _ in 0..100 {
+            v.advance(1e-3).unwrap();
+        }
+        let q = v.outputs().q_d;
+        assert_ne!(v.mode().contact, Contact::LeftStop, "F_c {f_c}: still on the stop");
+        assert!((q - FIG6_Q0).abs() < 0.05 * FIG6_Q0, "F_c {f_c}: q_d = {q}, not regulated");
+    }
+}

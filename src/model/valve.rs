@@ -492,6 +492,7 @@ impl Valve {
         let mut y = self.y;
         let mut quad = self.quad;
         self.n_switches = 0;
+        self.settle_contact();
         let mut sys = System {
             geo: &self.geo,
             sw: &self.params.model,
@@ -581,6 +582,23 @@ impl Valve {
         };
         v.rates = s.rates;
         Ok(v)
+    }
+
+    /// Puts a resting spool in motion when the inputs set since the last step already push it
+    /// past its break-away force. Event functions only see sign changes inside a step; a jump
+    /// of `p_u`, `p_d` or `h_c` between steps can cross the threshold at the step's start.
+    fn settle_contact(&mut self) {
+        if !self.mode.contact.is_resting() {
+            return;
+        }
+        let e = evaluate(&self.geo, &self.params.model, &self.inputs, &self.y, &self.mode);
+        let contact = mode_at_rest(self.y[X], e.f_net, self.geo.x_max, self.geo.f_c);
+        if contact != self.mode.contact {
+            let from = self.mode;
+            self.mode.contact = contact;
+            self.switches[0] = Some(ModeSwitch { t: self.time, from, to: self.mode });
+            self.n_switches = 1;
+        }
     }
 
     /// Current time, s.
