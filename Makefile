@@ -2,7 +2,8 @@
 # with Rust (rustup), gcc and python3: scripts/bootstrap installs what is missing (libclang-dev,
 # a Python venv in .venv with the pinned packages of requirements.txt).
 #
-#   make demo    pack the FMU and produce the report in target/report
+#   make demo    pack the FMUs, produce the report in target/report and the test rig's in
+#                target/report/rig
 #   make test    format and lint checks, Rust tests, pack the FMU, Python tests against the FMU
 #   make fmu     build and pack target/fmu/PCFlowControlValve.fmu
 #   make bench   cargo bench --bench fig6
@@ -67,6 +68,8 @@ demo: fmu
 		echo "==> demo: no demo/run.py yet; Fig. 6 step through fmpy: scripts/fig6_step.py"; \
 		$(PY) scripts/fig6_step.py --fmu "$(FMU)" --out "$(REPORT)"; \
 	fi
+	@echo "==> demo: the test rig (pump, accumulator, bypass and PC valve): $(PY) rig/run.py --out $(REPORT)/rig"
+	$(PY) rig/run.py --out "$(REPORT)/rig"
 	@echo "==> demo: done; results in $(REPORT)/"
 
 bench: bootstrap
