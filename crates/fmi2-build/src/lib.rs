@@ -92,6 +92,32 @@ pub fn load(model_description: &Path) -> Result<ModelDescription, String> {
     load_str(&text, &model_description.display().to_string())
 }
 
+/// The whole `build.rs` of an FMU crate: generates the code from the crate's
+/// `modelDescription.xml` with the default [`Config`] (the XML's `version` checked against the
+/// package version), tells cargo when to rerun, and keeps the cdylib's exports to the `fmi2*`
+/// entry points (`-Wl,--exclude-libs,ALL` hides the symbols of statically linked C code, such as
+/// fmi-sys's logger, from the dynamic symbol table). Exits the build script with the message
+/// on any problem.
+pub fn fmu_build_script() {
+    println!("cargo::rerun-if-changed=modelDescription.xml");
+    println!("cargo::rerun-if-changed=build.rs");
+    println!("cargo::rustc-cdylib-link-arg=-Wl,--exclude-libs,ALL");
+    let dir = |var: &str| {
+        std::path::PathBuf::from(
+            std::env::var_os(var).unwrap_or_else(|| panic!("{var} is set by cargo")),
+        )
+    };
+    let (manifest_dir, out_dir) = (dir("CARGO_MANIFEST_DIR"), dir("OUT_DIR"));
+    let cfg = Config {
+        version: std::env::var("CARGO_PKG_VERSION").ok(),
+        ..Config::default()
+    };
+    if let Err(e) = generate(&manifest_dir.join("modelDescription.xml"), &out_dir, &cfg) {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}
+
 /// Reads and checks `model_description` and writes `variables_access.rs` and `fmi_table.rs`
 /// into `out_dir` (a file whose content is unchanged is not rewritten).
 ///
