@@ -234,8 +234,11 @@ fn unimplemented_integer_getter_is_an_error_not_a_value() {
         "no error message: {log:#?}"
     );
     // The instance is in the error state: reset brings it back.
-    // SAFETY: live instance.
-    unsafe { assert_eq!(fmi2Reset(inst.c), OK) };
+    // SAFETY: live instance, freed once here.
+    unsafe {
+        assert_eq!(fmi2Reset(inst.c), OK);
+        fmi2FreeInstance(inst.c);
+    }
 }
 
 #[test]
