@@ -272,9 +272,16 @@ impl Fmi2Model for ValveFmu {
         _stop: Option<f64>,
     ) -> Result<(), String> {
         if let Some(tol) = tolerance {
-            // The importer's tolerance, where it defines one, is the integrator's rtol.
-            if !(tol > 0.0 && tol <= 1e-2) {
-                return Err(format!("tolerance = {tol} must lie in (0, 1e-2]"));
+            // The importer's tolerance, where it defines one, is the integrator's rtol, so it
+            // must lie in the range that modelDescription.xml declares for solver.rtol.
+            let (min, max) = table::VARIABLES
+                .iter()
+                .find(|v| v.vr == vr::solver_rtol && v.ty == fmi2_cs::VarType::Real)
+                .map_or((f64::MIN_POSITIVE, 1e-2), |v| (v.min, v.max));
+            if !(tol >= min && tol <= max) {
+                return Err(format!(
+                    "tolerance = {tol} must lie in [{min:e}, {max:e}], the range of solver.rtol"
+                ));
             }
             self.vars.params.solver.rtol = tol;
         }
