@@ -407,9 +407,18 @@ impl Fmi2Model for ValveFmu {
             outputs: sim.output_rates(),
             ..Variables::default()
         };
-        rates
+        let x = rates
             .get_real(vr)
-            .ok_or_else(|| format!("value reference {vr} is not a Real output"))
+            .ok_or_else(|| format!("value reference {vr} is not a Real output"))?;
+        if !x.is_finite() {
+            // The central difference overflowed (e.g. an input second derivative of 1e300):
+            // an error, never a NaN or an infinity with fmi2OK.
+            return Err(format!(
+                "the time derivative evaluates to {x} (overflow in the difference along the \
+                 states and input derivatives)"
+            ));
+        }
+        Ok(x)
     }
 
     fn serialize_state(&self) -> Vec<u8> {
