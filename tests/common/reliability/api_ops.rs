@@ -1,0 +1,1502 @@
+//! API-call programs over the safe Rust mirror of the FMI 2.0 functions,
+//! `fmi2_cs::Instance<ValveFmu>`: a byte string is decoded into a sequence of calls (which
+//! function, which variables, which values, which times) and run against one instance, and
+//! every property below is checked after every call.
+//!
+//! Shared, by `#[path]`, between `tests/fmu_sequences.rs` (byte strings from a seeded PRNG and
+//! the committed regression cases in `tests/cases/api_sequence/`) and the fuzz target
+//! `fuzz/fuzz_targets/api_sequence.rs` (byte strings from libFuzzer). It depends on nothing but
+//! `fmi2_cs` and the valve crate, so that both can include it.
+//!
+//! Properties; a violation panics with the property, the offending call and the calls before
+//! it:
+//!
+//! 1. No call panics (the Rust API has no panic boundary, so a panic in the layer or the model
+//!    surfaces as a test failure or a fuzzer crash) and no call returns `fmi2Fatal`.
+//! 2. A call in a state in which the FMI 2.0 state machine (section 4.2.4; table `allowed`
+//!    below, written from the standard, not from the layer) does not allow it returns
+//!    `fmi2Error` with a log saying "not allowed in state <state>".
+//! 3. A call with arguments the layer must refuse (unknown or mistyped value reference,
+//!    variable not settable or readable in this state, NaN/inf, outside `[min, max]`, bad
+//!    communication point or step size, unknown log category, ...) returns `fmi2Error`, and a
+//!    refused setter or step leaves the model's state bytes exactly as they were.
+//! 4. The state machine state after every call is the one the standard prescribes for the call
+//!    and its status (`fmi2Error` -> error, `fmi2Discard` from a step -> stepFailed, ...).
+//! 5. Every status other than `fmi2OK` is explained by a log message of that status starting
+//!    with the C name of the function, and no message is more severe than the status returned.
+//! 6. No Real value returned with `fmi2OK` is NaN or infinite (`fmi2GetReal`, output
+//!    derivatives, directional derivatives, `fmi2GetRealStatus`); after every successful
+//!    `fmi2DoStep` all Real outputs can be read and are finite, and the time is exactly
+//!    `t + h`; after a discarded step the time is `t` and `fmi2GetStatus` says `fmi2Discard`.
+//! 7. Restoring an FMU state and repeating a step gives the same status and bit-identical
+//!    outputs.
+//! 8. Serialized FMU state bytes deserialize and serialize again to the same bytes; the same
+//!    bytes with one bit flipped, truncated, extended or emptied are refused with `fmi2Error`.
+//! 9. Every call returns within [`Limits::per_call`].
+
+use std::collections::VecDeque;
+use std::time::{Duration, Instant};
+
+use fmi2_cs::{
+    Causality, Fmi2Model, FmuState, Instance, LogRecord, MachineState, Status, VarInfo, VarType,
+    Variability, sys,
+};
+use pc_flow_control_valve::fmu::ValveFmu;
+
+type Fmu = Instance<ValveFmu>;
+
+/// The valve's variable table (generated from `modelDescription.xml` by `fmi2-build`).
+const VARS: &[VarInfo] = <ValveFmu as Fmi2Model>::VARIABLES;
+
+/// Bounds of a run.
+#[derive(Debug, Clone)]
+pub struct Limits {
+    /// Longest time one call may take (property 9).
+    pub per_call: Duration,
+    /// Most FMU states kept at once.
+    pub max_states: usize,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        // A step is at most 100 000 integrator steps (stiff-ode's max_steps), about 0.3 s in a
+        // release build; 10 s leaves room for a debug build and a loaded machine while still
+        // catching a hang.
+        Limits {
+            per_call: Duration::from_secs(10),
+            max_states: 4,
+        }
+    }
+}
+
+/// What a run did (summed over runs by the callers).
+#[derive(Debug, Clone, Default)]
+pub struct Summary {
+    /// Programs run.
+    pub programs: u64,
+    /// API calls made.
+    pub calls: u64,
+    /// Calls by returned status: OK, Warning, Discard, Error, Fatal.
+    pub by_status: [u64; 5],
+    /// Calls by the state they were made in (`MachineState::ALL` order).
+    pub by_state: [u64; 7],
+    /// Successful `fmi2DoStep` calls.
+    pub steps_ok: u64,
+    /// Discarded `fmi2DoStep` calls.
+    pub steps_discarded: u64,
+    /// Replays of a step from a restored state (property 7).
+    pub replays: u64,
+    /// State byte round trips (property 8).
+    pub round_trips: u64,
+    /// Longest call.
+    pub max_call: Duration,
+}
+
+impl Summary {
+    /// Adds `other` to `self`.
+    pub fn add(&mut self, other: &Summary) {
+        self.programs += other.programs;
+        self.calls += other.calls;
+        for i in 0..5 {
+            self.by_status[i] += other.by_status[i];
+        }
+        for i in 0..7 {
+            self.by_state[i] += other.by_state[i];
+        }
+        self.steps_ok += other.steps_ok;
+        self.steps_discarded += other.steps_discarded;
+        self.replays += other.replays;
+        self.round_trips += other.round_trips;
+        self.max_call = self.max_call.max(other.max_call);
+    }
+}
+
+impl std::fmt::Display for Summary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let [ok, warn, discard, error, fatal] = self.by_status;
+        write!(
+            f,
+            "{} programs, {} calls (OK {ok}, Warning {warn}, Discard {discard}, Error {error}, \
+             Fatal {fatal}); calls by state:",
+            self.programs, self.calls
+        )?;
+        for (s, n) in MachineState::ALL.iter().zip(self.by_state) {
+            write!(f, " {} {n}", s.name())?;
+        }
+        write!(
+            f,
+            "; {} steps OK, {} discarded, {} replays, {} state-byte round trips; longest call \
+             {:?}",
+            self.steps_ok, self.steps_discarded, self.replays, self.round_trips, self.max_call
+        )
+    }
+}
+
+/// Runs the program `data` (see the module documentation); panics on a violated property.
+pub fn run(data: &[u8], limits: &Limits) -> Summary {
+    let mut r = Runner::new(data, limits.clone());
+    while !r.src.done() {
+        r.op();
+    }
+    r.summary.programs = 1;
+    r.summary
+}
+
+// -------------------------------------------------------------------------------------------
+// Reading the program
+
+/// The program bytes; reads past the end give zeros (and end the run after the current call).
+struct Source<'a> {
+    data: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Source<'a> {
+    fn done(&self) -> bool {
+        self.at >= self.data.len()
+    }
+
+    fn u8(&mut self) -> u8 {
+        let b = self.data.get(self.at).copied().unwrap_or(0);
+        self.at += 1;
+        b
+    }
+
+    fn u16(&mut self) -> u16 {
+        u16::from_le_bytes([self.u8(), self.u8()])
+    }
+
+    fn u32(&mut self) -> u32 {
+        u32::from_le_bytes([self.u8(), self.u8(), self.u8(), self.u8()])
+    }
+
+    fn u64(&mut self) -> u64 {
+        u64::from(self.u32()) | (u64::from(self.u32()) << 32)
+    }
+
+    /// In `[0, 1]`.
+    fn frac(&mut self) -> f64 {
+        f64::from(self.u16()) / 65535.0
+    }
+
+    fn bool(&mut self) -> bool {
+        self.u8() & 1 == 1
+    }
+
+    fn bytes(&mut self, n: usize) -> &'a [u8] {
+        let start = self.at.min(self.data.len());
+        let end = (start + n).min(self.data.len());
+        self.at += n;
+        &self.data[start..end]
+    }
+}
+
+// -------------------------------------------------------------------------------------------
+// The oracle: what the FMI 2.0 standard says, written independently of the layer
+
+/// The FMI functions of the Rust API.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Func {
+    SetDebugLogging,
+    SetupExperiment,
+    EnterInit,
+    ExitInit,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetState,
+    SetState,
+    Serialize,
+    Deserialize,
+    Directional,
+    SetInputDerivatives,
+    GetOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+}
+
+impl Func {
+    fn c_name(self) -> &'static str {
+        match self {
+            Func::SetDebugLogging => "fmi2SetDebugLogging",
+            Func::SetupExperiment => "fmi2SetupExperiment",
+            Func::EnterInit => "fmi2EnterInitializationMode",
+            Func::ExitInit => "fmi2ExitInitializationMode",
+            Func::Terminate => "fmi2Terminate",
+            Func::Reset => "fmi2Reset",
+            Func::GetReal => "fmi2GetReal",
+            Func::GetInteger => "fmi2GetInteger",
+            Func::GetBoolean => "fmi2GetBoolean",
+            Func::GetString => "fmi2GetString",
+            Func::SetReal => "fmi2SetReal",
+            Func::SetInteger => "fmi2SetInteger",
+            Func::SetBoolean => "fmi2SetBoolean",
+            Func::SetString => "fmi2SetString",
+            Func::GetState => "fmi2GetFMUstate",
+            Func::SetState => "fmi2SetFMUstate",
+            Func::Serialize => "fmi2SerializeFMUstate",
+            Func::Deserialize => "fmi2DeSerializeFMUstate",
+            Func::Directional => "fmi2GetDirectionalDerivative",
+            Func::SetInputDerivatives => "fmi2SetRealInputDerivatives",
+            Func::GetOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            Func::DoStep => "fmi2DoStep",
+            Func::CancelStep => "fmi2CancelStep",
+            Func::GetStatus => "fmi2GetStatus",
+            Func::GetRealStatus => "fmi2GetRealStatus",
+            Func::GetIntegerStatus => "fmi2GetIntegerStatus",
+            Func::GetBooleanStatus => "fmi2GetBooleanStatus",
+            Func::GetStringStatus => "fmi2GetStringStatus",
+        }
+    }
+}
+
+/// FMI 2.0 section 4.2.4, Co-Simulation: may `f` be called in state `s`? Deviations of the
+/// layer that the standard permits are marked.
+fn allowed(f: Func, s: MachineState) -> bool {
+    use MachineState::*;
+    let not_fatal = s != Fatal;
+    match f {
+        Func::SetDebugLogging
+        | Func::Reset
+        | Func::GetState
+        | Func::SetState
+        | Func::Serialize
+        | Func::Deserialize => not_fatal,
+        // The standard allows reading in `instantiated` only for variables with a start value
+        // (checked per variable in `readable`).
+        Func::GetReal | Func::GetInteger | Func::GetBoolean | Func::GetString => not_fatal,
+        Func::SetupExperiment | Func::EnterInit => s == Instantiated,
+        Func::ExitInit => s == InitializationMode,
+        Func::Terminate => matches!(s, StepComplete | StepFailed),
+        Func::SetReal
+        | Func::SetInteger
+        | Func::SetBoolean
+        | Func::SetString
+        | Func::SetInputDerivatives => {
+            matches!(s, Instantiated | InitializationMode | StepComplete)
+        }
+        // The standard also allows `error`; the layer refuses there (documented in machine.rs).
+        Func::Directional => matches!(
+            s,
+            InitializationMode | StepComplete | StepFailed | Terminated
+        ),
+        Func::GetOutputDerivatives => matches!(s, StepComplete | StepFailed | Terminated | Error),
+        Func::DoStep => s == StepComplete,
+        // Only in stepInProgress, which a synchronous FMU never is in.
+        Func::CancelStep => false,
+        Func::GetStatus
+        | Func::GetRealStatus
+        | Func::GetIntegerStatus
+        | Func::GetBooleanStatus
+        | Func::GetStringStatus => matches!(s, StepComplete | StepFailed | Terminated),
+    }
+}
+
+/// The variable of base type `ty` with value reference `vr`.
+fn find(ty: VarType, vr: u32) -> Option<&'static VarInfo> {
+    VARS.iter().find(|v| v.ty == ty && v.vr == vr)
+}
+
+/// May `v` be set in `s` (FMI 2.0 section 4.2.4, the footnotes of `fmi2SetXXX`)?
+fn settable(v: &VarInfo, s: MachineState) -> bool {
+    use MachineState::*;
+    if !matches!(s, Instantiated | InitializationMode | StepComplete) {
+        return false;
+    }
+    match v.causality {
+        Causality::Input => true,
+        Causality::Parameter => {
+            v.variability == Variability::Tunable || matches!(s, Instantiated | InitializationMode)
+        }
+        _ => false,
+    }
+}
+
+/// May `v` be read in `s`? Before initialization only variables whose start value is their
+/// value (parameters, inputs, constants).
+fn readable(v: &VarInfo, s: MachineState) -> bool {
+    s != MachineState::Fatal
+        && (s != MachineState::Instantiated
+            || matches!(v.causality, Causality::Parameter | Causality::Input)
+            || v.variability == Variability::Constant)
+}
+
+fn in_range(v: &VarInfo, x: f64) -> bool {
+    x.is_finite() && x >= v.min && x <= v.max
+}
+
+/// The state after a call that returned a success status, if the call does not decide it
+/// itself.
+#[derive(Debug, Clone, Copy)]
+enum Next {
+    Same,
+    To(MachineState),
+    /// `fmi2DoStep`: stepComplete after OK, stepFailed after Discard.
+    Step,
+}
+
+fn status_index(s: Status) -> usize {
+    match s {
+        Status::Ok => 0,
+        Status::Warning => 1,
+        Status::Discard => 2,
+        Status::Error => 3,
+        Status::Fatal => 4,
+    }
+}
+
+fn state_index(s: MachineState) -> usize {
+    MachineState::ALL.iter().position(|x| *x == s).unwrap_or(0)
+}
+
+const STATUS_KINDS: [sys::fmi2StatusKind; 4] = [
+    sys::fmi2StatusKind_fmi2DoStepStatus,
+    sys::fmi2StatusKind_fmi2PendingStatus,
+    sys::fmi2StatusKind_fmi2LastSuccessfulTime,
+    sys::fmi2StatusKind_fmi2Terminated,
+];
+
+// -------------------------------------------------------------------------------------------
+// The runner
+
+struct Runner<'a> {
+    src: Source<'a>,
+    inst: Fmu,
+    saved: Vec<FmuState<ValveFmu>>,
+    history: VecDeque<String>,
+    limits: Limits,
+    summary: Summary,
+}
+
+fn new_instance(logging_on: bool) -> Fmu {
+    Fmu::new_with_memory_log("seq", <ValveFmu as Fmi2Model>::GUID, None, logging_on)
+        .unwrap_or_else(|log| panic!("instantiating the valve failed: {log:?}"))
+}
+
+fn real_outputs() -> impl Iterator<Item = &'static VarInfo> {
+    VARS.iter()
+        .filter(|v| v.ty == VarType::Real && v.causality == Causality::Output)
+}
+
+impl<'a> Runner<'a> {
+    fn new(data: &'a [u8], limits: Limits) -> Self {
+        Runner {
+            src: Source { data, at: 0 },
+            inst: new_instance(false),
+            saved: Vec::new(),
+            history: VecDeque::new(),
+            limits,
+            summary: Summary::default(),
+        }
+    }
+
+    /// Adds a line to the call history (the last 48 calls are kept).
+    fn remember(&mut self, line: String) {
+        while self.history.len() >= 48 {
+            self.history.pop_front();
+        }
+        self.history.push_back(line);
+    }
+
+    fn violated(&self, what: &str) -> ! {
+        let calls: Vec<&str> = self.history.iter().map(String::as_str).collect();
+        panic!(
+            "property violated: {what}\ncalls (oldest first, last is the offending one):\n  {}",
+            calls.join("\n  ")
+        );
+    }
+
+    /// Runs one API call `body` of function `f` with all per-call checks. `refused`: the
+    /// arguments are such that the layer must refuse them. Returns the status.
+    fn call(
+        &mut self,
+        f: Func,
+        desc: String,
+        refused: bool,
+        next: Next,
+        body: impl FnOnce(&mut Fmu) -> Status,
+    ) -> Status {
+        let before = self.inst.machine_state();
+        // Refused setters and steps, and discarded steps, must leave the model as it was.
+        let watch_model = f == Func::DoStep
+            || (refused
+                && matches!(
+                    f,
+                    Func::SetReal
+                        | Func::SetInteger
+                        | Func::SetBoolean
+                        | Func::SetString
+                        | Func::SetupExperiment
+                        | Func::SetInputDerivatives
+                        | Func::Deserialize
+                ));
+        let model_before = watch_model.then(|| self.inst.model().serialize_state());
+        self.remember(format!("[{}] {desc}", before.name()));
+        let t0 = Instant::now();
+        let status = body(&mut self.inst);
+        let took = t0.elapsed();
+        let log = self.inst.take_log();
+        self.history
+            .back_mut()
+            .expect("pushed above")
+            .push_str(&format!(" -> {status} ({took:?})"));
+        self.summary.calls += 1;
+        self.summary.by_status[status_index(status)] += 1;
+        self.summary.by_state[state_index(before)] += 1;
+        self.summary.max_call = self.summary.max_call.max(took);
+
+        if took > self.limits.per_call {
+            self.violated(&format!(
+                "the call took {took:?}, over {:?}",
+                self.limits.per_call
+            ));
+        }
+        if status == Status::Fatal {
+            self.violated(&format!("fmi2Fatal; log {log:?}"));
+        }
+        let may = allowed(f, before);
+        if !may || refused {
+            if status != Status::Error {
+                self.violated(&format!(
+                    "expected fmi2Error ({}), got {status}; log {log:?}",
+                    if may {
+                        "invalid arguments"
+                    } else {
+                        "call not allowed in this state"
+                    }
+                ));
+            }
+            if !may && f != Func::CancelStep {
+                let needle = format!("not allowed in state {}", before.name());
+                if !log.iter().any(|r| r.message.contains(&needle)) {
+                    self.violated(&format!("no log saying \"{needle}\": {log:?}"));
+                }
+            }
+        }
+        self.check_log(f, status, &log);
+        let after = self.inst.machine_state();
+        let expected = match (status, next) {
+            (Status::Error, _) => MachineState::Error,
+            (_, Next::Same) => before,
+            (_, Next::To(s)) => s,
+            (Status::Ok | Status::Warning, Next::Step) => MachineState::StepComplete,
+            (_, Next::Step) => MachineState::StepFailed,
+        };
+        if after != expected {
+            self.violated(&format!(
+                "state {} after {status}, expected {}",
+                after.name(),
+                expected.name()
+            ));
+        }
+        if let Some(bytes) = model_before
+            && matches!(status, Status::Error | Status::Discard)
+            && (refused || status == Status::Discard)
+            && self.inst.model().serialize_state() != bytes
+        {
+            self.violated(&format!(
+                "a {} call changed the model's state bytes",
+                if refused { "refused" } else { "discarded" }
+            ));
+        }
+        status
+    }
+
+    /// Property 5.
+    fn check_log(&self, f: Func, status: Status, log: &[LogRecord]) {
+        if let Some(r) = log.iter().find(|r| r.status > status) {
+            self.violated(&format!(
+                "a log message of status {} in a call that returned {status}: {r:?}",
+                r.status
+            ));
+        }
+        if status != Status::Ok {
+            let prefix = format!("{}:", f.c_name());
+            if !log
+                .iter()
+                .any(|r| r.status == status && r.message.starts_with(&prefix))
+            {
+                self.violated(&format!(
+                    "{status} without a log message of that status starting with \"{prefix}\": \
+                     {log:?}"
+                ));
+            }
+        }
+    }
+
+    fn check_finite(&self, what: &str, values: &[f64]) {
+        if let Some(x) = values.iter().find(|x| !x.is_finite()) {
+            self.violated(&format!("{what} returned {x} with fmi2OK: {values:?}"));
+        }
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Argument generators
+
+    /// A value reference: mostly one of the table (of any type), sometimes one that does not
+    /// exist.
+    fn pick_vr(&mut self) -> u32 {
+        let b = self.src.u8();
+        match b {
+            0..=239 => VARS[b as usize % VARS.len()].vr,
+            240..=247 => self.src.u32(),
+            248 => 0,
+            249 => u32::MAX,
+            _ => VARS.iter().map(|v| v.vr).max().unwrap_or(0) + 1,
+        }
+    }
+
+    /// A value reference of one of `pool`, or sometimes any.
+    fn pick_from(&mut self, pool: &[u32]) -> u32 {
+        let b = self.src.u8();
+        if b < 224 && !pool.is_empty() {
+            pool[b as usize % pool.len()]
+        } else {
+            self.pick_vr()
+        }
+    }
+
+    /// A Real for `v` (`None`: unknown variable): mostly inside its range, also its bounds,
+    /// just outside, NaN, infinities, zero, any bit pattern, any magnitude.
+    fn real_value(&mut self, v: Option<&VarInfo>) -> f64 {
+        let (lo, hi, nom) = v.map_or((f64::NEG_INFINITY, f64::INFINITY, 1.0), |v| {
+            (v.min, v.max, v.nominal)
+        });
+        let sel = self.src.u8() % 32;
+        let f = self.src.frac();
+        let inside = if lo.is_finite() && hi.is_finite() {
+            lo + (hi - lo) * f
+        } else if lo.is_finite() {
+            lo + 4.0 * nom * f
+        } else if hi.is_finite() {
+            hi - 4.0 * nom * f
+        } else {
+            nom * (8.0 * f - 4.0)
+        };
+        match sel {
+            0..=20 => inside,
+            21 => {
+                if lo.is_finite() {
+                    lo
+                } else {
+                    -1e6 * nom
+                }
+            }
+            22 => {
+                if hi.is_finite() {
+                    hi
+                } else {
+                    1e6 * nom
+                }
+            }
+            23 => f64::NAN,
+            24 => f64::INFINITY,
+            25 => f64::NEG_INFINITY,
+            26 => {
+                if lo.is_finite() {
+                    lo - nom * (1e-9 + f)
+                } else {
+                    -1e300
+                }
+            }
+            27 => {
+                if hi.is_finite() {
+                    hi + nom * (1e-9 + f)
+                } else {
+                    1e300
+                }
+            }
+            28 => f64::from_bits(self.src.u64()),
+            29 => nom * 10f64.powi((f * 40.0) as i32 - 20),
+            30 => 0.0,
+            _ => -0.0,
+        }
+    }
+
+    /// A valid value for an input: pressures 0..30 MPa (absolute, mostly above atmosphere),
+    /// opening 0..4 mm.
+    fn input_value(&mut self, vr: u32) -> f64 {
+        let f = self.src.frac();
+        let v = find(VarType::Real, vr).expect("an input");
+        if v.max < 1.0 {
+            v.min + (v.max - v.min) * f
+        } else {
+            match self.src.u8() % 8 {
+                0 => v.min,
+                1 => 101_325.0,
+                _ => 101_325.0 + 30e6 * f,
+            }
+        }
+    }
+
+    fn step_size(&mut self) -> f64 {
+        match self.src.u8() % 12 {
+            0 => 1e-6,
+            1 => 1e-5,
+            2..=5 => 1e-4,
+            6 => 5e-4,
+            7 => 1e-3,
+            8 => 1e-2,
+            9 => 0.1,
+            10 => 1.0,
+            _ => 1e-4 * (1.0 + self.src.frac()),
+        }
+    }
+
+    fn inputs() -> Vec<u32> {
+        VARS.iter()
+            .filter(|v| v.causality == Causality::Input)
+            .map(|v| v.vr)
+            .collect()
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Operations
+
+    fn op(&mut self) {
+        let b = self.src.u8();
+        if self.inst.machine_state() == MachineState::Error && b >= 96 {
+            // Most programs would otherwise stay in `error` once there: recover as an
+            // importer would, from a saved state or from scratch.
+            if b >= 176 && !self.saved.is_empty() {
+                self.set_state();
+            } else {
+                self.bring_up();
+            }
+            return;
+        }
+        match b % 32 {
+            0 => self.reset(),
+            1 => self.setup_experiment(),
+            2 => {
+                self.enter();
+            }
+            3 => {
+                self.exit();
+            }
+            4 => self.bring_up(),
+            5 => self.set_real(),
+            6 => self.set_input(),
+            7 => self.get_real(),
+            8 => {
+                self.read_outputs("fmi2GetReal of all outputs");
+            }
+            9 => self.set_integer(),
+            10 => self.get_integer(),
+            11 => self.set_boolean(),
+            12 => self.get_boolean(),
+            13 => self.strings(),
+            14 => self.do_step_any(),
+            15..=17 => {
+                let h = self.step_size();
+                self.do_step(self.inst.time(), h, false, false);
+            }
+            18 => self.get_state(),
+            19 => self.set_state(),
+            20 => self.round_trip(),
+            21 => self.deserialize_raw(),
+            22 => {
+                self.call(
+                    Func::Terminate,
+                    "fmi2Terminate".into(),
+                    false,
+                    Next::To(MachineState::Terminated),
+                    |i| i.terminate(),
+                );
+            }
+            23 => self.debug_logging(),
+            24 => self.directional(),
+            25 => self.set_input_derivatives(),
+            26 => self.get_output_derivatives(),
+            27 => {
+                self.call(
+                    Func::CancelStep,
+                    "fmi2CancelStep".into(),
+                    true,
+                    Next::Same,
+                    |i| i.cancel_step(),
+                );
+            }
+            28 => self.status_query(),
+            29 => self.replay(),
+            30 => self.recreate(),
+            _ => {
+                let h = self.step_size();
+                let t = self.inst.time();
+                self.do_step(t, h, true, false);
+            }
+        }
+    }
+
+    fn reset(&mut self) {
+        self.call(
+            Func::Reset,
+            "fmi2Reset".into(),
+            false,
+            Next::To(MachineState::Instantiated),
+            |i| i.reset(),
+        );
+    }
+
+    fn setup_experiment(&mut self) {
+        let tol = match self.src.u8() % 8 {
+            0..=2 => None,
+            3 => Some(1e-6),
+            4 => Some(1e-2),
+            5 => Some(0.5),
+            6 => Some(0.0),
+            _ => Some(self.real_value(None)),
+        };
+        let start = match self.src.u8() % 6 {
+            0..=2 => 0.0,
+            3 => 1.5,
+            4 => -2.0,
+            _ => self.real_value(None),
+        };
+        let stop = match self.src.u8() % 6 {
+            0..=2 => None,
+            3 => Some(start + 1.0),
+            4 => Some(start - 1.0),
+            _ => Some(self.real_value(None)),
+        };
+        let refused = !start.is_finite()
+            || tol.is_some_and(|t| !(t.is_finite() && t > 0.0))
+            || stop.is_some_and(|s| !(s.is_finite() && s >= start));
+        self.call(
+            Func::SetupExperiment,
+            format!("fmi2SetupExperiment(tol {tol:?}, start {start:?}, stop {stop:?})"),
+            refused,
+            Next::Same,
+            |i| i.setup_experiment(tol, start, stop),
+        );
+    }
+
+    fn enter(&mut self) -> Status {
+        self.call(
+            Func::EnterInit,
+            "fmi2EnterInitializationMode".into(),
+            false,
+            Next::To(MachineState::InitializationMode),
+            |i| i.enter_initialization_mode(),
+        )
+    }
+
+    fn exit(&mut self) -> Status {
+        self.call(
+            Func::ExitInit,
+            "fmi2ExitInitializationMode".into(),
+            false,
+            Next::To(MachineState::StepComplete),
+            |i| i.exit_initialization_mode(),
+        )
+    }
+
+    /// Reset, experiment from `t = 0`, valid inputs, initialization: the quick way into
+    /// stepComplete, so that random programs get deep.
+    fn bring_up(&mut self) {
+        self.reset();
+        if self.inst.machine_state() != MachineState::Instantiated {
+            return;
+        }
+        self.call(
+            Func::SetupExperiment,
+            "fmi2SetupExperiment(None, 0, None)".into(),
+            false,
+            Next::Same,
+            |i| i.setup_experiment(None, 0.0, None),
+        );
+        for vr in Self::inputs() {
+            let x = self.input_value(vr);
+            self.call(
+                Func::SetReal,
+                format!("fmi2SetReal(vr {vr} = {x:?})"),
+                false,
+                Next::Same,
+                |i| i.set_real(&[vr], &[x]),
+            );
+        }
+        if self.enter() == Status::Ok {
+            self.exit();
+        }
+    }
+
+    fn set_real(&mut self) {
+        let n = 1 + self.src.u8() as usize % 3;
+        let state = self.inst.machine_state();
+        let mut vrs = Vec::with_capacity(n);
+        let mut values = Vec::with_capacity(n);
+        let mut refused = false;
+        for _ in 0..n {
+            let vr = self.pick_vr();
+            let v = find(VarType::Real, vr);
+            let x = self.real_value(v);
+            refused |= v.is_none_or(|v| !settable(v, state) || !in_range(v, x));
+            vrs.push(vr);
+            values.push(x);
+        }
+        if self.src.u8() == 255 {
+            values.pop();
+            refused = true;
+        }
+        self.call(
+            Func::SetReal,
+            format!("fmi2SetReal({vrs:?} = {values:?})"),
+            refused,
+            Next::Same,
+            |i| i.set_real(&vrs, &values),
+        );
+    }
+
+    fn set_input(&mut self) {
+        let vr = self.pick_from(&Self::inputs());
+        let v = find(VarType::Real, vr);
+        let x = match v {
+            Some(v) if v.causality == Causality::Input => self.input_value(vr),
+            _ => self.real_value(v),
+        };
+        let state = self.inst.machine_state();
+        let refused = v.is_none_or(|v| !settable(v, state) || !in_range(v, x));
+        self.call(
+            Func::SetReal,
+            format!("fmi2SetReal(vr {vr} = {x:?})"),
+            refused,
+            Next::Same,
+            |i| i.set_real(&[vr], &[x]),
+        );
+    }
+
+    fn get_real(&mut self) {
+        let n = self.src.u8() as usize % 4;
+        let state = self.inst.machine_state();
+        let vrs: Vec<u32> = (0..n).map(|_| self.pick_vr()).collect();
+        let refused = vrs
+            .iter()
+            .any(|&vr| find(VarType::Real, vr).is_none_or(|v| !readable(v, state)));
+        let mut values = vec![0.0; n];
+        let status = self.call(
+            Func::GetReal,
+            format!("fmi2GetReal({vrs:?})"),
+            refused,
+            Next::Same,
+            |i| i.get_real(&vrs, &mut values),
+        );
+        if status == Status::Ok {
+            self.check_finite("fmi2GetReal", &values);
+        }
+    }
+
+    /// Reads all Real outputs; returns them if that succeeded.
+    fn read_outputs(&mut self, desc: &str) -> Option<Vec<f64>> {
+        let vrs: Vec<u32> = real_outputs().map(|v| v.vr).collect();
+        let mut values = vec![0.0; vrs.len()];
+        let refused = self.inst.machine_state() == MachineState::Instantiated;
+        let status = self.call(Func::GetReal, desc.to_owned(), refused, Next::Same, |i| {
+            i.get_real(&vrs, &mut values)
+        });
+        (status == Status::Ok).then(|| {
+            self.check_finite("fmi2GetReal of the outputs", &values);
+            values
+        })
+    }
+
+    fn int_value(&mut self) -> i32 {
+        match self.src.u8() % 8 {
+            0..=2 => 1,
+            3 => 2,
+            4 => 0,
+            5 => 3,
+            6 => -1,
+            _ => self.src.u32() as i32,
+        }
+    }
+
+    fn set_integer(&mut self) {
+        let vr = self.pick_vr();
+        let x = self.int_value();
+        let v = find(VarType::Integer, vr);
+        let state = self.inst.machine_state();
+        let refused = v.is_none_or(|v| {
+            !(settable(v, state) && f64::from(x) >= v.min && f64::from(x) <= v.max)
+        });
+        self.call(
+            Func::SetInteger,
+            format!("fmi2SetInteger(vr {vr} = {x})"),
+            refused,
+            Next::Same,
+            |i| i.set_integer(&[vr], &[x]),
+        );
+    }
+
+    fn get_integer(&mut self) {
+        let vr = self.pick_vr();
+        let state = self.inst.machine_state();
+        let refused = find(VarType::Integer, vr).is_none_or(|v| !readable(v, state));
+        let mut x = [0];
+        let status = self.call(
+            Func::GetInteger,
+            format!("fmi2GetInteger(vr {vr})"),
+            refused,
+            Next::Same,
+            |i| i.get_integer(&[vr], &mut x),
+        );
+        if status == Status::Ok
+            && let Some(v) = find(VarType::Integer, vr)
+            && !(f64::from(x[0]) >= v.min && f64::from(x[0]) <= v.max)
+        {
+            self.violated(&format!(
+                "{} = {} is outside [{}, {}]",
+                v.name, x[0], v.min, v.max
+            ));
+        }
+    }
+
+    fn set_boolean(&mut self) {
+        let vr = self.pick_vr();
+        let x = self.src.bool();
+        let state = self.inst.machine_state();
+        let refused = find(VarType::Boolean, vr).is_none_or(|v| !settable(v, state));
+        self.call(
+            Func::SetBoolean,
+            format!("fmi2SetBoolean(vr {vr} = {x})"),
+            refused,
+            Next::Same,
+            |i| i.set_boolean(&[vr], &[x]),
+        );
+    }
+
+    fn get_boolean(&mut self) {
+        let vr = self.pick_vr();
+        let state = self.inst.machine_state();
+        let refused = find(VarType::Boolean, vr).is_none_or(|v| !readable(v, state));
+        let mut x = [false];
+        self.call(
+            Func::GetBoolean,
+            format!("fmi2GetBoolean(vr {vr})"),
+            refused,
+            Next::Same,
+            |i| i.get_boolean(&[vr], &mut x),
+        );
+    }
+
+    /// The valve has no String variables: any value reference is refused, none is fine.
+    fn strings(&mut self) {
+        let n = self.src.u8() as usize % 2;
+        let vrs: Vec<u32> = (0..n).map(|_| self.pick_vr()).collect();
+        let refused = vrs.iter().any(|&vr| find(VarType::String, vr).is_none());
+        if self.src.bool() {
+            let values = vec!["x"; n];
+            self.call(
+                Func::SetString,
+                format!("fmi2SetString({vrs:?})"),
+                refused,
+                Next::Same,
+                |i| i.set_string(&vrs, &values),
+            );
+        } else {
+            self.call(
+                Func::GetString,
+                format!("fmi2GetString({vrs:?})"),
+                refused,
+                Next::Same,
+                |i| i.get_string(&vrs),
+            );
+        }
+    }
+
+    /// `fmi2DoStep` with any communication point and step size.
+    fn do_step_any(&mut self) {
+        let now = self.inst.time();
+        let t = match self.src.u8() % 8 {
+            0..=2 => now,
+            3 => now + 1e-12 * now.abs().max(1.0),
+            4 => now + 1e-3,
+            5 => now - 1e-4,
+            6 => f64::NAN,
+            _ => f64::from_bits(self.src.u64()),
+        };
+        let h = match self.src.u8() % 10 {
+            0..=3 => self.step_size(),
+            4 => 0.0,
+            5 => -1e-4,
+            6 => f64::INFINITY,
+            7 => f64::NAN,
+            8 => f64::MIN_POSITIVE * self.src.frac(),
+            _ => f64::from_bits(self.src.u64()),
+        };
+        let flag = self.src.bool();
+        self.do_step(t, h, flag, true);
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, flag: bool, check_args: bool) -> Status {
+        let now = self.inst.time();
+        let refused = check_args
+            && !(t.is_finite()
+                && h.is_finite()
+                && h > 0.0
+                && (t - now).abs() <= fmi2_cs::time_tolerance(now));
+        let status = self.call(
+            Func::DoStep,
+            format!("fmi2DoStep(t {t:?}, h {h:?}, {flag})"),
+            refused,
+            Next::Step,
+            |i| i.do_step(t, h, flag),
+        );
+        match status {
+            Status::Ok => {
+                self.summary.steps_ok += 1;
+                if self.inst.time() != t + h {
+                    self.violated(&format!(
+                        "time {} after the step, not t + h",
+                        self.inst.time()
+                    ));
+                }
+                if self
+                    .read_outputs("fmi2GetReal of all outputs after the step")
+                    .is_none()
+                {
+                    self.violated("the outputs cannot be read after a successful step");
+                }
+            }
+            Status::Discard => {
+                self.summary.steps_discarded += 1;
+                if self.inst.time() != t {
+                    self.violated(&format!(
+                        "time {} after a discarded step, not t",
+                        self.inst.time()
+                    ));
+                }
+                let s = self.inst.get_status(sys::fmi2StatusKind_fmi2DoStepStatus);
+                if s != Ok(Status::Discard) {
+                    self.violated(&format!("fmi2GetStatus after a discarded step: {s:?}"));
+                }
+                self.inst.take_log();
+            }
+            _ => {}
+        }
+        status
+    }
+
+    fn get_state(&mut self) {
+        let mut got = None;
+        self.call(
+            Func::GetState,
+            "fmi2GetFMUstate".into(),
+            false,
+            Next::Same,
+            |i| match i.get_fmu_state() {
+                Ok(s) => {
+                    got = Some(s);
+                    Status::Ok
+                }
+                Err(e) => e,
+            },
+        );
+        if let Some(s) = got {
+            self.keep(s);
+        }
+    }
+
+    fn keep(&mut self, s: FmuState<ValveFmu>) {
+        if self.saved.len() < self.limits.max_states {
+            self.saved.push(s);
+        } else {
+            let k = self.src.u8() as usize % self.saved.len();
+            self.saved[k] = s;
+        }
+    }
+
+    fn set_state(&mut self) {
+        if self.saved.is_empty() {
+            return;
+        }
+        let k = self.src.u8() as usize % self.saved.len();
+        let s = self.saved[k].clone();
+        self.call(
+            Func::SetState,
+            format!(
+                "fmi2SetFMUstate(#{k}: {} at t = {})",
+                s.machine_state().name(),
+                s.time()
+            ),
+            false,
+            Next::To(s.machine_state()),
+            |i| i.set_fmu_state(&s),
+        );
+    }
+
+    /// Property 8.
+    fn round_trip(&mut self) {
+        if self.saved.is_empty() {
+            return;
+        }
+        let k = self.src.u8() as usize % self.saved.len();
+        let s = self.saved[k].clone();
+        let mut bytes = Vec::new();
+        let status = self.call(
+            Func::Serialize,
+            format!("fmi2SerializeFMUstate(#{k})"),
+            false,
+            Next::Same,
+            |i| match i.serialize_fmu_state(&s) {
+                Ok(b) => {
+                    bytes = b;
+                    Status::Ok
+                }
+                Err(e) => e,
+            },
+        );
+        if status != Status::Ok {
+            return;
+        }
+        let mut back = None;
+        let status = self.call(
+            Func::Deserialize,
+            format!("fmi2DeSerializeFMUstate({} genuine bytes)", bytes.len()),
+            false,
+            Next::Same,
+            |i| match i.deserialize_fmu_state(&bytes) {
+                Ok(s) => {
+                    back = Some(s);
+                    Status::Ok
+                }
+                Err(e) => e,
+            },
+        );
+        let Some(back) = back else {
+            self.violated(&format!("genuine state bytes were refused ({status})"));
+        };
+        match self.inst.serialize_fmu_state(&back) {
+            Ok(again) if again == bytes => {}
+            other => self.violated(&format!(
+                "deserialized bytes serialize differently: {:?}",
+                other.map(|b| b.len())
+            )),
+        }
+        self.inst.take_log();
+        self.summary.round_trips += 1;
+        self.keep(back);
+        let mut bad = bytes.clone();
+        let what = match self.src.u8() % 5 {
+            0 => return,
+            1 => {
+                let at = self.src.u16() as usize % bad.len();
+                let bit = self.src.u8() % 8;
+                bad[at] ^= 1 << bit;
+                format!("bit {bit} of byte {at} flipped")
+            }
+            2 => {
+                let n = self.src.u16() as usize % bad.len();
+                bad.truncate(n);
+                format!("truncated to {n}")
+            }
+            3 => {
+                bad.push(self.src.u8());
+                "one byte appended".to_owned()
+            }
+            _ => {
+                bad.clear();
+                "empty".to_owned()
+            }
+        };
+        self.call(
+            Func::Deserialize,
+            format!("fmi2DeSerializeFMUstate({} bytes: {what})", bad.len()),
+            true,
+            Next::Same,
+            |i| i.deserialize_fmu_state(&bad).err().unwrap_or(Status::Ok),
+        );
+    }
+
+    /// Bytes straight from the program: refused unless they happen to be a valid state.
+    fn deserialize_raw(&mut self) {
+        let n = self.src.u8() as usize;
+        let bytes = self.src.bytes(n).to_vec();
+        let mut got = None;
+        let status = self.call(
+            Func::Deserialize,
+            format!("fmi2DeSerializeFMUstate({} program bytes)", bytes.len()),
+            false,
+            Next::Same,
+            |i| match i.deserialize_fmu_state(&bytes) {
+                Ok(s) => {
+                    got = Some(s);
+                    Status::Ok
+                }
+                Err(e) => e,
+            },
+        );
+        if let Some(s) = got {
+            self.keep(s);
+        } else if status != Status::Error {
+            self.violated(&format!("refused state bytes returned {status}"));
+        }
+    }
+
+    fn debug_logging(&mut self) {
+        let on = self.src.bool();
+        let all = fmi2_cs::all_categories(<ValveFmu as Fmi2Model>::LOG_CATEGORIES);
+        let n = self.src.u8() as usize % 3;
+        let mut cats: Vec<&str> = Vec::new();
+        let mut refused = false;
+        for _ in 0..n {
+            let b = self.src.u8() as usize;
+            if b < 240 {
+                cats.push(all[b % all.len()]);
+            } else {
+                cats.push("logNoSuchCategory");
+                refused = true;
+            }
+        }
+        self.call(
+            Func::SetDebugLogging,
+            format!("fmi2SetDebugLogging({on}, {cats:?})"),
+            refused,
+            Next::Same,
+            |i| i.set_debug_logging(on, &cats),
+        );
+    }
+
+    fn directional(&mut self) {
+        let outputs: Vec<u32> = real_outputs().map(|v| v.vr).collect();
+        let inputs = Self::inputs();
+        let state = self.inst.machine_state();
+        let nu = 1 + self.src.u8() as usize % 3;
+        let nk = 1 + self.src.u8() as usize % 2;
+        let unknowns: Vec<u32> = (0..nu).map(|_| self.pick_from(&outputs)).collect();
+        let knowns: Vec<u32> = (0..nk).map(|_| self.pick_from(&inputs)).collect();
+        let seeds: Vec<f64> = (0..nk)
+            .map(|_| {
+                if self.src.u8() < 200 {
+                    1.0
+                } else {
+                    self.real_value(None)
+                }
+            })
+            .collect();
+        let bad_unknown = unknowns.iter().any(|&vr| {
+            find(VarType::Real, vr).is_none_or(|v| {
+                !matches!(
+                    v.causality,
+                    Causality::Output | Causality::CalculatedParameter | Causality::Local
+                )
+            })
+        });
+        let bad_known = knowns.iter().zip(&seeds).any(|(&vr, s)| {
+            !s.is_finite()
+                || find(VarType::Real, vr).is_none_or(|v| match v.causality {
+                    Causality::Input => false,
+                    Causality::Parameter => {
+                        v.variability != Variability::Tunable
+                            && state != MachineState::InitializationMode
+                    }
+                    _ => true,
+                })
+        });
+        let mut out = vec![0.0; nu];
+        let status = self.call(
+            Func::Directional,
+            format!("fmi2GetDirectionalDerivative({unknowns:?} by {knowns:?}, seed {seeds:?})"),
+            bad_unknown || bad_known,
+            Next::Same,
+            |i| i.get_directional_derivative(&unknowns, &knowns, &seeds, &mut out),
+        );
+        if status == Status::Ok {
+            self.check_finite("fmi2GetDirectionalDerivative", &out);
+        }
+    }
+
+    fn set_input_derivatives(&mut self) {
+        let inputs = Self::inputs();
+        let n = 1 + self.src.u8() as usize % 3;
+        let mut vrs = Vec::new();
+        let mut orders = Vec::new();
+        let mut values = Vec::new();
+        let mut refused = false;
+        for _ in 0..n {
+            let vr = self.pick_from(&inputs);
+            let order = [1, 2, 1, 1, 2, 0, 3, -1][self.src.u8() as usize % 8];
+            let v = find(VarType::Real, vr);
+            let x = match v {
+                Some(v) if v.causality == Causality::Input && self.src.u8() < 200 => {
+                    // A rate that can take the input across its range within 1 ms to 10 s.
+                    let span = v.max - v.min;
+                    let f = self.src.frac();
+                    (2.0 * f - 1.0) * span * 10f64.powi(i32::from(self.src.u8() % 5) - 1)
+                }
+                _ => self.real_value(None),
+            };
+            refused |=
+                v.is_none_or(|v| v.causality != Causality::Input) || order < 1 || !x.is_finite();
+            vrs.push(vr);
+            orders.push(order);
+            values.push(x);
+        }
+        let status = self.call(
+            Func::SetInputDerivatives,
+            format!("fmi2SetRealInputDerivatives({vrs:?}, orders {orders:?}, {values:?})"),
+            refused,
+            Next::Same,
+            |i| i.set_real_input_derivatives(&vrs, &orders, &values),
+        );
+        if status == Status::Ok && self.src.bool() {
+            // Step along the ramp at once (it may leave the input range: a discard).
+            let h = self.step_size();
+            self.do_step(self.inst.time(), h, false, false);
+        }
+    }
+
+    fn get_output_derivatives(&mut self) {
+        let outputs: Vec<u32> = real_outputs().map(|v| v.vr).collect();
+        let n = 1 + self.src.u8() as usize % 3;
+        let vrs: Vec<u32> = (0..n).map(|_| self.pick_from(&outputs)).collect();
+        let orders: Vec<i32> = (0..n)
+            .map(|_| [1, 1, 1, 2, 0][self.src.u8() as usize % 5])
+            .collect();
+        let refused = vrs.iter().zip(&orders).any(|(&vr, &o)| {
+            o < 1 || find(VarType::Real, vr).is_none_or(|v| v.causality != Causality::Output)
+        });
+        let mut out = vec![0.0; n];
+        let status = self.call(
+            Func::GetOutputDerivatives,
+            format!("fmi2GetRealOutputDerivatives({vrs:?}, orders {orders:?})"),
+            refused,
+            Next::Same,
+            |i| i.get_real_output_derivatives(&vrs, &orders, &mut out),
+        );
+        if status == Status::Ok {
+            self.check_finite("fmi2GetRealOutputDerivatives", &out);
+        }
+    }
+
+    fn status_query(&mut self) {
+        let b = self.src.u8();
+        let kind = if b < 240 {
+            STATUS_KINDS[b as usize % 4]
+        } else {
+            self.src.u32() as sys::fmi2StatusKind
+        };
+        let f = [
+            Func::GetStatus,
+            Func::GetRealStatus,
+            Func::GetIntegerStatus,
+            Func::GetBooleanStatus,
+            Func::GetStringStatus,
+        ][self.src.u8() as usize % 5];
+        let mut real = None;
+        let before = self.inst.machine_state();
+        let status = self.call(
+            f,
+            format!("{}(kind {kind})", f.c_name()),
+            false,
+            Next::Same,
+            |i| {
+                let r = match f {
+                    Func::GetStatus => i.get_status(kind).map(|_| ()),
+                    Func::GetRealStatus => i.get_real_status(kind).map(|x| real = Some(x)),
+                    Func::GetIntegerStatus => i.get_integer_status(kind).map(|_| ()),
+                    Func::GetBooleanStatus => i.get_boolean_status(kind).map(|_| ()),
+                    _ => i.get_string_status(kind),
+                };
+                r.err().unwrap_or(Status::Ok)
+            },
+        );
+        let supported = matches!(
+            (f, kind),
+            (Func::GetStatus, sys::fmi2StatusKind_fmi2DoStepStatus)
+                | (
+                    Func::GetRealStatus,
+                    sys::fmi2StatusKind_fmi2LastSuccessfulTime
+                )
+                | (Func::GetBooleanStatus, sys::fmi2StatusKind_fmi2Terminated)
+        );
+        if allowed(f, before) {
+            let want = if supported {
+                Status::Ok
+            } else {
+                Status::Discard
+            };
+            if status != want {
+                self.violated(&format!(
+                    "{} returned {status}, expected {want}",
+                    f.c_name()
+                ));
+            }
+        }
+        if let Some(x) = real {
+            self.check_finite("fmi2GetRealStatus", &[x]);
+        }
+    }
+
+    /// Property 7.
+    fn replay(&mut self) {
+        if self.inst.machine_state() != MachineState::StepComplete {
+            return;
+        }
+        let Ok(saved) = self.inst.get_fmu_state() else {
+            self.violated("fmi2GetFMUstate failed in stepComplete");
+        };
+        let t = self.inst.time();
+        let h = self.step_size();
+        let first = self.do_step(t, h, false, false);
+        let out1 = self.read_outputs("fmi2GetReal of the outputs (first run)");
+        let time1 = self.inst.time();
+        self.call(
+            Func::SetState,
+            "fmi2SetFMUstate(before the step)".into(),
+            false,
+            Next::To(MachineState::StepComplete),
+            |i| i.set_fmu_state(&saved),
+        );
+        let second = self.do_step(t, h, false, false);
+        let out2 = self.read_outputs("fmi2GetReal of the outputs (replay)");
+        let bits = |o: &Option<Vec<f64>>| {
+            o.as_ref()
+                .map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>())
+        };
+        if first != second
+            || time1.to_bits() != self.inst.time().to_bits()
+            || bits(&out1) != bits(&out2)
+        {
+            self.violated(&format!(
+                "a replayed step differs: {first} vs {second}, {out1:?} vs {out2:?}"
+            ));
+        }
+        self.summary.replays += 1;
+    }
+
+    fn recreate(&mut self) {
+        let good = !self.src.u8().is_multiple_of(4);
+        let logging = self.src.bool();
+        let guid = if good {
+            <ValveFmu as Fmi2Model>::GUID.to_owned()
+        } else {
+            "{00000000-0000-0000-0000-000000000000}".to_owned()
+        };
+        self.remember(format!("fmi2Instantiate(guid {guid}, loggingOn {logging})"));
+        match Fmu::new_with_memory_log("seq", &guid, None, logging) {
+            Ok(i) if good => self.inst = i,
+            Ok(_) => self.violated("a wrong GUID was accepted"),
+            Err(log) if good => self.violated(&format!("instantiation failed: {log:?}")),
+            Err(log) => {
+                if !log
+                    .iter()
+                    .any(|r| r.message.starts_with("fmi2Instantiate:") && r.message.contains(&guid))
+                {
+                    self.violated(&format!("wrong GUID refused without naming it: {log:?}"));
+                }
+            }
+        }
+    }
+}

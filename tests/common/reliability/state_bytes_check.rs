@@ -1,0 +1,283 @@
+//! Arbitrary bytes against `fmi2DeSerializeFMUstate` of the valve (safe Rust API), and the
+//! byte layout of serialized states (crates/fmi2-cs/src/state_bytes.rs) for building foreign
+//! and corrupted states.
+//!
+//! Shared, by `#[path]`, between `tests/fmu_state_bytes.rs` (the committed cases of
+//! `tests/cases/state_bytes/`) and the fuzz target `fuzz/fuzz_targets/state_bytes.rs`; it
+//! depends on nothing but `fmi2_cs` and the valve crate.
+//!
+//! [`check`] frames its input in one of four ways (by the first byte), so that the fuzzer
+//! reaches every stage of the decoder: the layer's header and checksum, the model's JSON
+//! payload, and the integrator's warm-start words inside it:
+//!
+//! * 0: the bytes as they are;
+//! * 1: the bytes as the model payload, inside a genuine header with length and CRC fixed;
+//! * 2: `(position, xor)` edits of a genuine state, CRC fixed afterwards;
+//! * 3: the same edits, CRC not fixed.
+//!
+//! Properties: nothing panics; refused bytes give `fmi2Error`, a log naming the function and
+//! the reason, and leave the model exactly as it was; bytes whose checksum does not match are
+//! always refused; an accepted state can be restored, and then every Real reads back finite,
+//! every input and parameter inside its declared range, and a step either succeeds with finite
+//! outputs or is discarded or refused with a logged reason.
+
+use fmi2_cs::{Causality, Fmi2Model, FmuState, Instance, MachineState, Status, VarType};
+use pc_flow_control_valve::fmu::ValveFmu;
+
+type Fmu = Instance<ValveFmu>;
+
+/// Offsets of a serialized state's fields (format version 1).
+#[derive(Debug, Clone, Copy)]
+pub struct Layout {
+    /// Offset of the format version (`u32`).
+    pub version: usize,
+    /// Range of the GUID text.
+    pub guid: (usize, usize),
+    /// Range of the model identifier text.
+    pub identifier: (usize, usize),
+    /// Offset of the state machine code.
+    pub state_code: usize,
+    /// Offset of the flags byte.
+    pub flags: usize,
+    /// Offset of the time (`f64`).
+    pub time: usize,
+    /// Offset of the payload length (`u64`).
+    pub payload_len: usize,
+    /// Range of the model payload.
+    pub payload: (usize, usize),
+}
+
+fn u32_at(b: &[u8], at: usize) -> usize {
+    u32::from_le_bytes(b[at..at + 4].try_into().expect("4 bytes")) as usize
+}
+
+impl Layout {
+    /// The layout of genuine bytes `b`.
+    pub fn of(b: &[u8]) -> Layout {
+        let m = u32_at(b, 12);
+        let g = u32_at(b, 16 + m);
+        let a = 20 + m + g;
+        Layout {
+            version: 8,
+            identifier: (16, 16 + m),
+            guid: (20 + m, a),
+            state_code: a,
+            flags: a + 2,
+            time: a + 3,
+            payload_len: a + 43,
+            payload: (a + 51, b.len() - 4),
+        }
+    }
+}
+
+/// Rewrites the last four bytes with the CRC-32 of the others.
+pub fn fix_crc(b: &mut [u8]) {
+    let n = b.len() - 4;
+    let crc = fmi2_cs::state_bytes::crc32(&b[..n]);
+    b[n..].copy_from_slice(&crc.to_le_bytes());
+}
+
+/// Genuine bytes with the model payload replaced by `payload` (length and CRC fixed).
+pub fn with_payload(genuine: &[u8], payload: &[u8]) -> Vec<u8> {
+    let l = Layout::of(genuine);
+    let mut b = genuine[..l.payload.0].to_vec();
+    b[l.payload_len..l.payload_len + 8].copy_from_slice(&(payload.len() as u64).to_le_bytes());
+    b.extend_from_slice(payload);
+    b.extend_from_slice(&[0; 4]);
+    fix_crc(&mut b);
+    b
+}
+
+/// A valve instance in the middle of a transient (inlet step from 2 to 14 MPa, 20 steps of
+/// 0.1 ms), its saved state and that state's genuine bytes.
+pub struct Base {
+    /// The instance (restored to `state` before each check).
+    pub fmu: Fmu,
+    /// The saved state.
+    pub state: FmuState<ValveFmu>,
+    /// `fmi2SerializeFMUstate` of `state`.
+    pub bytes: Vec<u8>,
+    /// The model payload of `state` (its `Fmi2Model::serialize_state`).
+    pub model_bytes: Vec<u8>,
+}
+
+impl Base {
+    /// Builds the base instance; panics if the valve does not run.
+    pub fn new() -> Base {
+        let mut fmu = Fmu::new_with_memory_log("bytes", <ValveFmu as Fmi2Model>::GUID, None, false)
+            .expect("instantiate");
+        let ok = [
+            fmu.setup_experiment(None, 0.0, None),
+            fmu.set_real(&[vr("p_u")], &[2.1e6]),
+            fmu.enter_initialization_mode(),
+            fmu.exit_initialization_mode(),
+            fmu.set_real(&[vr("p_u")], &[14.1e6]),
+        ];
+        assert!(
+            ok.iter().all(|s| *s == Status::Ok),
+            "{ok:?} {:?}",
+            fmu.take_log()
+        );
+        for k in 0..20 {
+            assert_eq!(fmu.do_step(f64::from(k) * 1e-4, 1e-4, false), Status::Ok);
+        }
+        let state = fmu.get_fmu_state().expect("get state");
+        let bytes = fmu.serialize_fmu_state(&state).expect("serialize");
+        let model_bytes = state.model().serialize_state();
+        Base {
+            fmu,
+            state,
+            bytes,
+            model_bytes,
+        }
+    }
+}
+
+impl Default for Base {
+    fn default() -> Self {
+        Base::new()
+    }
+}
+
+/// Value reference of the variable `name`.
+pub fn vr(name: &str) -> u32 {
+    <ValveFmu as Fmi2Model>::VARIABLES
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .vr
+}
+
+/// Applies `(u16 position, u8 xor)` edits from `edits` to a copy of `genuine`.
+fn edited(genuine: &[u8], edits: &[u8]) -> Vec<u8> {
+    let mut b = genuine.to_vec();
+    for e in edits.chunks_exact(3) {
+        let at = usize::from(u16::from_le_bytes([e[0], e[1]])) % b.len();
+        b[at] ^= e[2];
+    }
+    b
+}
+
+/// What [`check`] saw.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Outcome {
+    /// Refused with `fmi2Error`; the reason logged.
+    Refused(String),
+    /// Accepted, restored and stepped.
+    Accepted,
+}
+
+/// Runs one input (see the module documentation); panics on a violated property.
+pub fn check(base: &mut Base, data: &[u8]) -> Outcome {
+    let (framing, body) = match data.split_first() {
+        Some((f, body)) => (f % 4, body),
+        None => (0, data),
+    };
+    let bytes = match framing {
+        0 => body.to_vec(),
+        1 => with_payload(&base.bytes, body),
+        2 => {
+            let mut b = edited(&base.bytes, body);
+            fix_crc(&mut b);
+            b
+        }
+        _ => edited(&base.bytes, body),
+    };
+    assert_eq!(base.fmu.set_fmu_state(&base.state), Status::Ok);
+    base.fmu.take_log();
+    let result = base.fmu.deserialize_fmu_state(&bytes);
+    let log = base.fmu.take_log();
+    let state = match result {
+        Err(status) => {
+            assert_eq!(status, Status::Error, "refusal status; log {log:?}");
+            let reason = log
+                .iter()
+                .find(|r| {
+                    r.status == Status::Error
+                        && r.message.starts_with("fmi2DeSerializeFMUstate: refused")
+                })
+                .unwrap_or_else(|| panic!("refusal without its reason: {log:?}"))
+                .message
+                .clone();
+            assert_eq!(base.fmu.machine_state(), MachineState::Error);
+            assert!(
+                base.fmu.model().serialize_state() == base.model_bytes,
+                "a refused state changed the model"
+            );
+            return Outcome::Refused(reason);
+        }
+        Ok(state) => state,
+    };
+    if framing == 3 {
+        assert_eq!(
+            bytes, base.bytes,
+            "bytes with a wrong checksum were accepted"
+        );
+    }
+    assert_eq!(base.fmu.set_fmu_state(&state), Status::Ok);
+    check_accepted(&mut base.fmu);
+    Outcome::Accepted
+}
+
+/// The checks of an accepted, restored state: readable values finite and in range, a step
+/// either fine or explained.
+fn check_accepted(fmu: &mut Fmu) {
+    let state = fmu.machine_state();
+    assert_ne!(state, MachineState::Fatal);
+    for v in <ValveFmu as Fmi2Model>::VARIABLES {
+        if v.ty != VarType::Real {
+            continue;
+        }
+        let mut x = [0.0];
+        let status = fmu.get_real(&[v.vr], &mut x);
+        let log = fmu.take_log();
+        if status != Status::Ok {
+            assert_eq!(status, Status::Error, "{}: {log:?}", v.name);
+            assert!(
+                log.iter().any(|r| r.message.starts_with("fmi2GetReal:")),
+                "{log:?}"
+            );
+            // Reading failed: back to the accepted state for the other variables.
+            continue;
+        }
+        assert!(x[0].is_finite(), "{} = {} read with fmi2OK", v.name, x[0]);
+        if matches!(v.causality, Causality::Input | Causality::Parameter) {
+            assert!(
+                x[0] >= v.min && x[0] <= v.max,
+                "{} = {} read with fmi2OK, outside its range [{}, {}]",
+                v.name,
+                x[0],
+                v.min,
+                v.max
+            );
+        }
+    }
+    if fmu.machine_state() != MachineState::StepComplete {
+        return;
+    }
+    let t = fmu.time();
+    let status = fmu.do_step(t, 1e-4, false);
+    let log = fmu.take_log();
+    assert_ne!(status, Status::Fatal, "{log:?}");
+    if status != Status::Ok {
+        assert!(
+            log.iter()
+                .any(|r| r.status == status && r.message.starts_with("fmi2DoStep:")),
+            "{status} without a reason: {log:?}"
+        );
+        return;
+    }
+    for v in <ValveFmu as Fmi2Model>::VARIABLES {
+        if v.ty == VarType::Real && v.causality == Causality::Output {
+            let mut x = [0.0];
+            let status = fmu.get_real(&[v.vr], &mut x);
+            assert_eq!(status, Status::Ok, "{}: {:?}", v.name, fmu.take_log());
+            assert!(
+                x[0].is_finite(),
+                "{} = {} after a step with fmi2OK",
+                v.name,
+                x[0]
+            );
+        }
+    }
+}
