@@ -24,7 +24,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="PCFlowControlValve"
-  guid="{554013bd-5fce-8ebd-8ce7-a5a6c82c61a1}"
+  guid="{b28e0558-db7a-8a7a-839d-c792706fd12e}"
   description="Water-hydraulic two-way pressure-compensated flow control valve: a compensator (PC) valve with two serial throttles, a flow-force compensation ring and a viscous damper, upstream of a needle metering orifice (Suzuki and Urata, Section 3, Eq. 1-14)"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -149,6 +149,7 @@
 
   <LogCategories>
     <Category name="logStatusWarning" description="Calls that return fmi2Warning, with the reason"/>
+    <Category name="logStatusDiscard" description="Steps that return fmi2Discard: the integrator could not meet its tolerance, or an input ramp would leave its range; the state is as before the step"/>
     <Category name="logStatusError" description="Calls that return fmi2Error: invalid arguments, calls in the wrong state, failed steps"/>
     <Category name="logStatusFatal" description="Calls that return fmi2Fatal (the instance is unusable)"/>
     <Category name="logAll" description="Every message of every category"/>

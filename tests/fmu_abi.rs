@@ -48,6 +48,25 @@ fn the_xml_guid_is_the_one_the_binary_checks() {
 }
 
 #[test]
+fn every_category_the_fmu_logs_with_is_declared() {
+    // An importer learns the categories for fmi2SetDebugLogging from <LogCategories> only.
+    let declared: Vec<&str> = model_description()
+        .log_categories
+        .iter()
+        .map(|c| c.name.as_str())
+        .collect();
+    for cat in fmi2_cs::STANDARD_CATEGORIES
+        .iter()
+        .chain(&["logEvents", "logSolver"])
+    {
+        assert!(
+            declared.contains(cat),
+            "{cat} is not declared: {declared:?}"
+        );
+    }
+}
+
+#[test]
 fn types_platform_and_version() {
     // SAFETY: the functions return static strings.
     unsafe {
