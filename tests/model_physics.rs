@@ -313,7 +313,14 @@ fn an_input_jump_past_break_away_moves_a_resting_spool() {
             v.advance(1e-3).unwrap();
         }
         let q = v.outputs().q_d;
-        assert_ne!(v.mode().contact, Contact::LeftStop, "F_c {f_c}: still on the stop");
-        assert!((q - FIG6_Q0).abs() < 0.05 * FIG6_Q0, "F_c {f_c}: q_d = {q}, not regulated");
+        assert_ne!(
+            v.mode().contact,
+            Contact::LeftStop,
+            "F_c {f_c}: still on the stop"
+        );
+        assert!(
+            (q - FIG6_Q0).abs() < 0.05 * FIG6_Q0,
+            "F_c {f_c}: q_d = {q}, not regulated"
+        );
     }
 }

@@ -591,12 +591,22 @@ impl Valve {
         if !self.mode.contact.is_resting() {
             return;
         }
-        let e = evaluate(&self.geo, &self.params.model, &self.inputs, &self.y, &self.mode);
+        let e = evaluate(
+            &self.geo,
+            &self.params.model,
+            &self.inputs,
+            &self.y,
+            &self.mode,
+        );
         let contact = mode_at_rest(self.y[X], e.f_net, self.geo.x_max, self.geo.f_c);
         if contact != self.mode.contact {
             let from = self.mode;
             self.mode.contact = contact;
-            self.switches[0] = Some(ModeSwitch { t: self.time, from, to: self.mode });
+            self.switches[0] = Some(ModeSwitch {
+                t: self.time,
+                from,
+                to: self.mode,
+            });
             self.n_switches = 1;
         }
     }
