@@ -1,6 +1,13 @@
 //! Benchmark of the integrators on the paper's Fig. 6 scenario and on holding a steady state.
 //! Prints figures; asserts nothing. Run with `cargo bench --bench fig6`.
+//!
+//! Wall times on a shared machine are noisy, so RK4 and Radau are measured in interleaved rounds
+//! (each round: one RK4 run, then `RADAU_PER_ROUND` Radau runs), and the minimum of each is the
+//! figure quoted (the least disturbed run; the median is printed alongside). If valgrind is
+//! installed, the instructions executed inside one `run_fig6` call of each method are counted
+//! with callgrind as well (exact and noise-free; `FIG6_CALLGRIND=0` skips them).
 
+use std::process::Command;
 use std::time::Instant;
 
 use pc_flow_control_valve::model::equations::InputValues;
@@ -8,53 +15,126 @@ use pc_flow_control_valve::model::scenario::{FIG6_P_LOW, FIG6_Q0, P_ATM, Trace, 
 use pc_flow_control_valve::model::steady::Branch;
 use pc_flow_control_valve::model::{Parameters, Valve, Variables};
 
+/// Interleaved rounds per communication step.
+const ROUNDS: usize = 40;
+/// Radau runs per round (a Radau run is ~50x shorter than an RK4 run).
+const RADAU_PER_ROUND: usize = 10;
+
 struct Run {
     trace: Trace,
-    seconds: f64,
     stats: stiff_ode::Stats,
+    times: Vec<f64>,
 }
 
-/// Best wall time of `reps` runs (the machine is noisy; the minimum is the least disturbed).
-fn run(p: &Parameters, h_c: f64, comm: f64, reps: usize) -> Run {
-    let mut best = f64::INFINITY;
-    let mut last = None;
-    for _ in 0..reps {
-        let t0 = Instant::now();
-        let (trace, valve) = run_fig6(p, h_c, comm).expect("Fig. 6 runs");
-        best = best.min(t0.elapsed().as_secs_f64());
-        last = Some((trace, valve.stats()));
+impl Run {
+    fn min(&self) -> f64 {
+        self.times.iter().copied().fold(f64::INFINITY, f64::min)
     }
-    let (trace, stats) = last.unwrap();
-    Run {
-        trace,
-        seconds: best,
-        stats,
+    fn median(&self) -> f64 {
+        let mut t = self.times.clone();
+        t.sort_by(f64::total_cmp);
+        t[t.len() / 2]
     }
+}
+
+fn once(p: &Parameters, h_c: f64, comm: f64, into: &mut Option<Run>) {
+    let t0 = Instant::now();
+    let (trace, valve) = run_fig6(p, h_c, comm).expect("Fig. 6 runs");
+    let dt = t0.elapsed().as_secs_f64();
+    match into {
+        Some(r) => r.times.push(dt),
+        None => {
+            *into = Some(Run {
+                trace,
+                stats: valve.stats(),
+                times: vec![dt],
+            })
+        }
+    }
+}
+
+/// The parameters of each method: reference (Radau rtol 1e-10), RK4 at 1 us, Radau rtol 1e-6.
+fn method_params(name: &str) -> (Parameters, f64) {
+    let start = Variables::start_values();
+    let mut p = start.params;
+    match name {
+        "reference" => p.solver.rtol = 1e-10,
+        "rk4" => {
+            p.solver.method = 2;
+            p.solver.h_fixed = 1e-6;
+        }
+        "radau" => {}
+        other => panic!("unknown method {other}"),
+    }
+    (p, start.inputs.h_c)
+}
+
+/// Instructions executed inside `run_fig6` for one run of `method`, by callgrind on this
+/// binary (`--one`), or `None` if valgrind is not usable.
+fn instructions(method: &str, comm: f64) -> Option<u64> {
+    let exe = std::env::current_exe().ok()?;
+    let out = Command::new("valgrind")
+        .args([
+            "--tool=callgrind",
+            "--callgrind-out-file=/dev/null",
+            "--toggle-collect=*run_fig6*",
+        ])
+        .arg(exe)
+        .args(["--one", method, &comm.to_string()])
+        .output()
+        .ok()?;
+    if !out.status.success() {
+        return None;
+    }
+    let err = String::from_utf8_lossy(&out.stderr);
+    let line = err.lines().find(|l| l.contains("Collected :"))?;
+    line.rsplit(':').next()?.trim().parse().ok()
 }
 
 fn main() {
-    let start = Variables::start_values();
-    let p = start.params;
-    let h_c = start.inputs.h_c;
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(i) = args.iter().position(|a| a == "--one") {
+        // one run for the instruction count
+        let (p, h_c) = method_params(&args[i + 1]);
+        let comm: f64 = args[i + 2].parse().expect("communication step");
+        run_fig6(&p, h_c, comm).expect("Fig. 6 runs");
+        return;
+    }
+    let use_callgrind = std::env::var("FIG6_CALLGRIND").map_or(true, |v| v != "0")
+        && Command::new("valgrind")
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success());
     println!(
         "Fig. 6 scenario: inlet 2 -> 14 MPa at 0 ms, back at 15 ms, 30 ms, delta 30 um, 15 L/min"
     );
+    println!(
+        "wall times: min (and median) over {ROUNDS} interleaved rounds of 1 RK4 and \
+         {RADAU_PER_ROUND} Radau runs"
+    );
     for comm in [1e-4, 1e-3] {
-        let mut reference = p;
-        reference.solver.rtol = 1e-10;
-        let r = run(&reference, h_c, comm, 1);
-        let mut rk4 = p;
-        rk4.solver.method = 2;
-        rk4.solver.h_fixed = 1e-6;
-        let k = run(&rk4, h_c, comm, 3);
-        let a = run(&p, h_c, comm, 20);
+        let (pr, h_c) = method_params("reference");
+        let (pk, _) = method_params("rk4");
+        let (pa, _) = method_params("radau");
+        let mut r = None;
+        once(&pr, h_c, comm, &mut r);
+        let r = r.unwrap();
+        let mut k = None;
+        let mut a = None;
+        for _ in 0..ROUNDS {
+            once(&pk, h_c, comm, &mut k);
+            for _ in 0..RADAU_PER_ROUND {
+                once(&pa, h_c, comm, &mut a);
+            }
+        }
+        let (k, a) = (k.unwrap(), a.unwrap());
         println!(
             "\ncommunication step {} ms, errors against Radau rtol 1e-10 at the communication points",
             comm * 1e3
         );
         println!(
-            "{:<22} {:>12} {:>12} {:>10} {:>10} {:>8} {:>10}",
-            "method", "max err q_d", "% of 15 L/m", "steps", "rhs", "jac", "time ms"
+            "{:<22} {:>12} {:>12} {:>8} {:>8} {:>6} {:>9} {:>9}",
+            "method", "max err q_d", "% of 15 L/m", "steps", "rhs", "jac", "min ms", "median"
         );
         for (name, x) in [
             ("reference rtol 1e-10", &r),
@@ -63,24 +143,37 @@ fn main() {
         ] {
             let err = x.trace.max_q_d_difference(&r.trace);
             println!(
-                "{:<22} {:>12.3e} {:>12.5} {:>10} {:>10} {:>8} {:>10.3}",
+                "{:<22} {:>12.3e} {:>12.5} {:>8} {:>8} {:>6} {:>9.3} {:>9.3}",
                 name,
                 err,
                 err / FIG6_Q0 * 100.0,
                 x.stats.steps,
                 x.stats.rhs_evals,
                 x.stats.jac_evals,
-                x.seconds * 1e3
+                x.min() * 1e3,
+                x.median() * 1e3
             );
         }
         println!(
-            "speed ratio RK4 / Radau (wall time, this run): {:.1}x; rhs evaluations ratio: {:.1}x",
-            k.seconds / a.seconds,
+            "speed ratio RK4 / Radau (wall time, this run): {:.1}x (medians: {:.1}x); rhs \
+             evaluations ratio: {:.1}x",
+            k.min() / a.min(),
+            k.median() / a.median(),
             k.stats.rhs_evals as f64 / a.stats.rhs_evals as f64
         );
+        if use_callgrind {
+            match (instructions("rk4", comm), instructions("radau", comm)) {
+                (Some(ik), Some(ia)) => println!(
+                    "instructions in run_fig6 (callgrind): RK4 {ik}, Radau {ia}, ratio {:.1}x",
+                    ik as f64 / ia as f64
+                ),
+                _ => println!("instructions: callgrind did not run"),
+            }
+        }
     }
 
     // Holding a steady state: 1 h simulated in 10 ms communication steps.
+    let (p, h_c) = method_params("radau");
     let mut v = Valve::new(p).unwrap();
     v.initialize(
         0.0,

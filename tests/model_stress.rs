@@ -304,8 +304,10 @@ fn run_case(seed: u64, c: &mut Counts) -> Result<(), String> {
     Ok(())
 }
 
-/// The balance must hold to this many `rtol` of the volume passed.
-const BALANCE_LIMIT: f64 = 50.0;
+/// The balance must hold to this many `rtol` of the volume passed. Measured with quadrature
+/// error control (docs/SOLVER.md): worst 0.23 rtol over 35 000 long-mode cases (seeds
+/// 0..35000); before it, 56 of 5000 cases exceeded 50 rtol (worst 13 000).
+const BALANCE_LIMIT: f64 = 5.0;
 
 fn run_cases(first: u64, n: u64) -> (Counts, Vec<(u64, String)>) {
     let mut c = Counts::default();
@@ -380,6 +382,27 @@ fn random_input_programmes() {
         println!("  seed {seed}: {m}");
     }
     assert!(bad.is_empty(), "{} failing cases", bad.len());
+}
+
+/// The cases that broke the volume balance before the quadratures were error controlled (up to
+/// 13 000 rtol of the volume passed; all near zero flow after violent input jumps, most with
+/// long steps answered from a step's dense output), and 3905, which broke it with one Newton
+/// iteration accepted on a convergence rate carried from before an inlet jump.
+#[test]
+fn former_balance_failures() {
+    let seeds = [
+        27, 188, 205, 255, 392, 538, 608, 733, 790, 830, 879, 900, 917, 3905,
+    ];
+    let mut c = Counts::default();
+    for seed in seeds {
+        if let Err(m) = run_case(seed, &mut c) {
+            panic!("seed {seed}: {m}");
+        }
+    }
+    println!(
+        "former failures: {} cases, {} calls, worst balance {:.3} rtol",
+        c.cases, c.calls, c.worst_balance
+    );
 }
 
 /// The hard case of `examples/stress_drop.rs`: inlet 14 MPa, to atmosphere, back to 2 MPa with

@@ -271,6 +271,20 @@ impl OdeSystem<N_STATES> for System<'_> {
         3
     }
 
+    /// Per step, the port volumes and the work term are error controlled (Newton iteration and
+    /// error estimate) to `rtol` of the volume that compressing all three chambers by 1 MPa
+    /// stores (the state's pressure scale, as a volume) plus `rtol` of the volume passed in the
+    /// step; the error estimate also allows what one tolerance unit of the state moves them by.
+    /// Without this the Newton iteration stopped on the pressures alone, and near zero flow
+    /// (orifice flows that are steep functions of the pressures) a stage pressure error far below
+    /// the pressure tolerance, times `h |dq/dp|`, broke the volume balance by up to 1e4 rtol
+    /// (docs/SOLVER.md).
+    fn quadrature_scale(&self) -> Option<[f64; MAX_QUAD]> {
+        let g = self.geo;
+        let v = (g.v_m + g.v_c0 + g.v_p0) * 1e6 / g.beta;
+        Some([v, v, v, f64::INFINITY])
+    }
+
     fn quadrature(&mut self, t: f64, y: &[f64; N_STATES], dq: &mut [f64]) {
         let e = self.eval(t, y);
         dq[Q_IN] = e.q_u;

@@ -5,7 +5,9 @@
 //! * [`Radau5`]: Radau IIA, 3 stages, order 5 (L-stable, stiffly accurate),
 //!   adaptive, simplified Newton with one real and one complex LU, warm start
 //!   (step size, Jacobian, LU) across calls, events on the collocation dense
-//!   output, quadratures, quiescent fast path.
+//!   output, quadratures (optionally error controlled,
+//!   [`OdeSystem::quadrature_scale`]), quiescent fast path, continuation of
+//!   the step in progress across calls.
 //! * [`Rk4`]: fixed-step classical Runge-Kutta, the reference method.
 //!
 //! # Tolerances

@@ -4,7 +4,7 @@
 //! filtered by `(I - h gamma0 J)^{-1}`, Gustafsson step-size control,
 //! collocation dense output, Jacobian/LU/step-size reuse across calls.
 
-use crate::events::{EventCounter, EventTracker, quad_on_dense};
+use crate::events::{EventCounter, EventTracker};
 use crate::integrator::Integrator;
 use crate::linalg::{C64, lu_complex, lu_real, solve_complex, solve_real};
 use crate::radau_coeffs::RadauCoeffs;
@@ -17,28 +17,29 @@ const MAGIC: u64 = 0x5241_4441_5535_0002; // "RADAU5", format 2
 const FAC_DEC: f64 = 5.0;
 /// Step-size increase limit per step (`h_new <= FAC_INC * h`).
 const FAC_INC: f64 = 8.0;
-/// Safety factor of the step-size controller.
-const SAFETY: f64 = 0.9;
+/// Safety factor of the step-size controller (RADAU5: 0.9). With the
+/// predictive controller 1.0 took 9 % fewer steps on the Fig. 6 bench with the
+/// same number of rejected steps (12 against 13) and errors well below RK4's
+/// (docs/SOLVER.md); the factor `(2 nit + 1) / (2 nit + newt)` for slow Newton
+/// convergence still applies.
+const SAFETY: f64 = 1.0;
 /// The LU of step `h_lu` is reused for a step `h` if `|h/h_lu - 1|` is below
 /// this (the residual always uses the true `h`, so this only slows Newton by
 /// a contraction of about this size).
 const LU_REUSE_RATIO: f64 = 1e-3;
 /// Consecutive failed step attempts (Newton/singular) before giving up.
 const MAX_CONSECUTIVE_FAILURES: u32 = 12;
-/// The quadrature integrands of the last Newton iterate may be reused for a
-/// step as they are if the last Newton update was at most this (in
-/// tolerance units), ...
+/// With quadrature control, the integrands of the last Newton iterate are
+/// carried to the converged stages with `d g / d y` if the last update was at
+/// most this in the Newton norm (which then includes the quadratures): the
+/// error of the carry is at most the relative error of `d g / d y` times this,
+/// in tolerance units of the quadratures. On the Fig. 6 bench 172 of the 176
+/// steps with two Newton iterations ended with an update below 0.1.
 ///
-/// Both are 0 (off): reusing them (0.01) or carrying them with `d g / d y`
-/// (1.0) saved about 5 % of the work on the Fig. 6 bench, but near zero flow
-/// (inlet at atmosphere, flows that are steep functions of the pressures)
-/// the valve's volume balance then drifted to ~100 rtol of the volume
-/// passed, against ~10 rtol with the integrands at the converged stages
-/// (tests/model_stress.rs). The quadratures are evaluated at the stages.
-const QUAD_REUSE_DW: f64 = 0.0;
-/// ... or carried along that update with `d g / d y` of the last FD
-/// Jacobian if it was at most this.
-const QUAD_LINEARIZE_DW: f64 = 0.0;
+/// Without quadrature control the integrands are always evaluated at the
+/// converged stages: reusing or carrying them on a Newton norm that ignores
+/// the quadratures let the valve's volume balance drift near zero flow.
+const QUAD_CARRY_DW: f64 = 0.1;
 /// A step that would end within this fraction of its size past `t_end` is
 /// cut to end at `t_end` instead of going past it.
 const OVERSHOOT_MIN: f64 = 1e-3;
@@ -98,8 +99,11 @@ struct Warm<const N: usize> {
     ret_y: [f64; N],
     ret_q: [f64; MAX_QUAD],
     key: [f64; MAX_KEY],
-    /// `f` and the quadrature integrands at `(ret_t, ret_y)` (valid after a
-    /// quiescent interval of a time-invariant system).
+    /// `f` and the quadrature integrands where the next continuing call
+    /// starts its steps: at the end `(cont_t1, cont_y1)` of the pending step
+    /// if `pend` (from its last stage), else at `(ret_t, ret_y)` (after a
+    /// quiescent interval of a time-invariant system, or a call answered at
+    /// the pending step's end).
     f_end: [f64; N],
     g_end: [f64; MAX_QUAD],
     f_end_valid: bool,
@@ -199,11 +203,75 @@ fn eval_cont<const N: usize>(cont: &[[f64; N]; 4], c: &[f64; 3], theta: f64, out
     }
 }
 
+/// Error control of the quadratures in one `integrate` call (see
+/// [`OdeSystem::quadrature_scale`]).
+#[derive(Clone, Copy, Debug)]
+struct QuadCtl {
+    /// Number of quadratures.
+    nq: usize,
+    /// Some component is controlled.
+    on: bool,
+    /// Absolute tolerance per step, `rtol * scale_k` (infinite: uncontrolled).
+    atol: [f64; MAX_QUAD],
+    /// Number of controlled components.
+    n_on: usize,
+    rtol: f64,
+}
+
+impl QuadCtl {
+    fn new(nq: usize, scale: Option<[f64; MAX_QUAD]>, rtol: f64) -> Result<Self, SolverError> {
+        let mut c = Self {
+            nq,
+            on: false,
+            atol: [f64::INFINITY; MAX_QUAD],
+            n_on: 0,
+            rtol,
+        };
+        if let Some(s) = scale {
+            for k in 0..nq {
+                if s[k].is_nan() || s[k] <= 0.0 {
+                    return Err(SolverError::InvalidInput(
+                        "quadrature_scale() must be > 0 (or infinite)",
+                    ));
+                }
+                if s[k].is_finite() {
+                    c.atol[k] = rtol * s[k];
+                    c.n_on += 1;
+                }
+            }
+            c.on = c.n_on > 0;
+        }
+        Ok(c)
+    }
+
+    /// RMS over the controlled components of
+    /// `e_k / (atol_k + rtol |size_k| + extra_k)`.
+    #[inline]
+    fn norm(&self, e: &[f64; MAX_QUAD], size: &[f64; MAX_QUAD], extra: &[f64; MAX_QUAD]) -> f64 {
+        let mut s = 0.0;
+        for k in 0..self.nq {
+            if self.atol[k].is_finite() {
+                let r = e[k] / (self.atol[k] + self.rtol * size[k].abs() + extra[k]);
+                s += r * r;
+            }
+        }
+        (s / self.n_on.max(1) as f64).sqrt()
+    }
+}
+
 /// Outcome of one step attempt.
 enum Attempt {
-    /// Converged; error norm, Newton iterations, and whether the stage
-    /// quadrature integrands of the last iterate may be used.
-    Done { err: f64, newt: u32, fused: bool },
+    /// Converged; error norm (state and, with quadrature control, the
+    /// quadratures), Newton iterations, and whether `gs` holds the
+    /// integrands at the converged stages.
+    Done {
+        err: f64,
+        newt: u32,
+        fused: bool,
+        /// `f` at the last stage (`t + h`, `y0 + z_3`) was evaluated: it is
+        /// `f` at the step end (stiffly accurate), in the `f1` argument.
+        f1_ok: bool,
+    },
     /// Newton failed or the matrix was singular; multiply h by this.
     Failed { hfac: f64 },
 }
@@ -253,9 +321,11 @@ impl<const N: usize> Radau5<N> {
     /// Evaluates the Jacobian at `(t, y)` (analytic or scaled forward
     /// differences using `f0 = f(t, y)`). Returns false if it is not finite.
     ///
-    /// With finite differences, and `g0 = g(t, y)` given (`nq > 0`), the
-    /// quadrature integrands are differenced along (`warm.gjac`) where the
-    /// system gives them with the rhs.
+    /// With `g0 = g(t, y)` given (`nq > 0`), `d g / d y` of the quadrature
+    /// integrands is differenced along (`warm.gjac`): from the fused rhs
+    /// where the system gives the integrands with it, else (only if
+    /// `need_g`, i.e. the quadratures are error controlled) from separate
+    /// [`OdeSystem::quadrature`] calls.
     #[allow(clippy::too_many_arguments)]
     fn compute_jac<S: OdeSystem<N> + ?Sized>(
         &mut self,
@@ -266,17 +336,20 @@ impl<const N: usize> Radau5<N> {
         g0: Option<&[f64; MAX_QUAD]>,
         nq: usize,
         scale: &[f64; N],
+        need_g: bool,
     ) -> bool {
         self.stats.jac_evals += 1;
         let mut jac = [[0.0; N]; N];
         self.warm.gjac_valid = false;
-        if !sys.jacobian(t, y, &mut jac) {
+        let analytic = sys.jacobian(t, y, &mut jac);
+        let want_g = g0.is_some() && nq > 0;
+        if !analytic || (want_g && need_g) {
             let sq = f64::EPSILON.sqrt();
             let mut yp = *y;
             let mut fp = [0.0; N];
             let mut gp = [0.0; MAX_QUAD];
             let mut gjac = [[0.0; N]; MAX_QUAD];
-            let mut fused = g0.is_some() && nq > 0;
+            let mut have_g = want_g;
             for j in 0..N {
                 let yj = y[j];
                 let mut d = sq * scale[j].max(yj.abs());
@@ -287,19 +360,30 @@ impl<const N: usize> Radau5<N> {
                     d = sq;
                 }
                 yp[j] = yj + d;
-                fused &= sys.rhs_and_quadrature(t, &yp, &mut fp, &mut gp[..nq]);
-                self.stats.rhs_evals += 1;
-                yp[j] = yj;
-                for i in 0..N {
-                    jac[i][j] = (fp[i] - f0[i]) / d;
+                if !analytic {
+                    let fused = sys.rhs_and_quadrature(t, &yp, &mut fp, &mut gp[..nq]);
+                    self.stats.rhs_evals += 1;
+                    for i in 0..N {
+                        jac[i][j] = (fp[i] - f0[i]) / d;
+                    }
+                    if have_g && !fused {
+                        if need_g {
+                            sys.quadrature(t, &yp, &mut gp[..nq]);
+                        } else {
+                            have_g = false;
+                        }
+                    }
+                } else if have_g {
+                    sys.quadrature(t, &yp, &mut gp[..nq]);
                 }
-                if let (true, Some(g0)) = (fused, g0) {
+                yp[j] = yj;
+                if let (true, Some(g0)) = (have_g, g0) {
                     for k in 0..nq {
                         gjac[k][j] = (gp[k] - g0[k]) / d;
                     }
                 }
             }
-            if fused && gjac.iter().all(|r| all_finite(r)) {
+            if have_g && gjac.iter().all(|r| all_finite(r)) {
                 self.warm.gjac = gjac;
                 self.warm.gjac_valid = true;
             }
@@ -312,6 +396,11 @@ impl<const N: usize> Radau5<N> {
 
     /// One Radau step attempt from `(t, y0)` with size `h`: Newton iteration
     /// and error estimate. On success `z` holds the stage increments.
+    ///
+    /// With quadrature control (`qc.on`, `g0 = g(t, y0)`) the Newton norm and
+    /// the error estimate include the quadratures, and on success `gs` holds
+    /// the integrands at the converged stages, and `f1` the rhs at the last
+    /// stage if `f1_ok`.
     #[allow(clippy::too_many_arguments)]
     fn attempt<S: OdeSystem<N> + ?Sized>(
         &mut self,
@@ -325,10 +414,13 @@ impl<const N: usize> Radau5<N> {
         retry_estimate: bool,
         rescue: bool,
         z: &mut [[f64; N]; 3],
-        nq: usize,
+        qc: &QuadCtl,
+        g0: &[f64; MAX_QUAD],
         gs: &mut [[f64; MAX_QUAD]; 3],
+        f1: &mut [f64; N],
     ) -> Attempt {
         let k = self.k;
+        let nq = qc.nq;
         // Rescue mode (after repeated failures of this step): Newton may
         // contract slowly for any h where the rhs is not smooth (orifice
         // square roots near zero pressure drop); then allow 4x the
@@ -338,15 +430,20 @@ impl<const N: usize> Radau5<N> {
         } else {
             self.settings.max_newton_iters.max(1)
         };
-        // Newton weights
-        let mut sc = [0.0; N];
+        // reciprocal Newton weights (no division in the iteration)
+        let mut isc = [0.0; N];
         for i in 0..N {
-            sc[i] = rtol * (scale[i] + y0[i].abs());
+            isc[i] = 1.0 / (rtol * (scale[i] + y0[i].abs()));
         }
+        let ih = 1.0 / h;
+        let (gh, ah, bh) = (k.gamma * ih, k.alpha * ih, k.beta * ih);
         // Newton stops when the predicted remaining error is below kappa
         // times the tolerance (0.03 measured cheaper than RADAU5's
         // min(0.03, sqrt(rtol)) at equal accuracy, DESIGN.md)
         let kappa = (10.0 * f64::EPSILON / rtol).max(0.03);
+        // The quadratures in the Newton norm: the update of the stage values
+        // carried to the quadrature increment through d g / d y.
+        let newton_q = qc.on && self.warm.gjac_valid;
 
         // starting values: extrapolated collocation polynomial or zero
         let w_ = &self.warm;
@@ -377,17 +474,37 @@ impl<const N: usize> Radau5<N> {
         let mut newt = 0u32;
         let mut fs = [[0.0; N]; 3];
         let mut ys = [0.0; N];
-        let mut fused = false;
-        let mut last_dw = f64::INFINITY;
+        let mut fused;
         let mut z_prev = *z;
-        while newt < maxit {
+        // With quadrature control the iteration ends on the predicted
+        // convergence alone only if the last update was small enough for the
+        // integrands to be carried to the new stages (QUAD_CARRY_DW).
+        // Otherwise the new stages are evaluated (the quadratures need their
+        // integrands there, and a fused system gives f with them: f at the
+        // last stage is f at the step end, the next step's f0) and the next
+        // update is solved for: a measured, not predicted, Newton error. A
+        // rate carried over from a quiet phase into an input jump once let one
+        // iteration be accepted with a quadrature error of 170 tolerances.
+        // The stages are accepted as they are (so the integrands are the ones
+        // at the accepted stages) if that update is below kappa; else it is
+        // applied as a normal iteration.
+        let mut check = false;
+        loop {
+            if newt >= maxit && !check {
+                break;
+            }
             fused = nq > 0;
             for s in 0..3 {
                 for i in 0..N {
                     ys[i] = y0[i] + z[s][i];
                 }
-                fused &= sys.rhs_and_quadrature(t + k.c[s] * h, &ys, &mut fs[s], &mut gs[s][..nq]);
+                let ts = t + k.c[s] * h;
+                fused &= sys.rhs_and_quadrature(ts, &ys, &mut fs[s], &mut gs[s][..nq]);
+                if check && !fused {
+                    sys.quadrature(ts, &ys, &mut gs[s][..nq]);
+                }
             }
+            fused |= check;
             self.stats.rhs_evals += 3;
             self.stats.newton_iters += 1;
             if !fs.iter().all(|f| all_finite(f)) {
@@ -401,20 +518,49 @@ impl<const N: usize> Radau5<N> {
                 let tf = |s: usize| {
                     k.ti[s][0] * fs[0][i] + k.ti[s][1] * fs[1][i] + k.ti[s][2] * fs[2][i]
                 };
-                r1[i] = tf(0) - k.gamma / h * w[0][i];
-                r2[i] = tf(1) - (k.alpha * w[1][i] - k.beta * w[2][i]) / h;
-                r3[i] = tf(2) - (k.beta * w[1][i] + k.alpha * w[2][i]) / h;
+                r1[i] = tf(0) - gh * w[0][i];
+                r2[i] = tf(1) - (ah * w[1][i] - bh * w[2][i]);
+                r3[i] = tf(2) - (bh * w[1][i] + ah * w[2][i]);
             }
             solve_real(&self.fac.e1, &self.fac.p1, &mut r1);
             solve_complex(&self.fac.e2, &self.fac.p2, &mut r2, &mut r3);
             let mut ss = 0.0;
             for i in 0..N {
-                let q = 1.0 / sc[i];
+                let q = isc[i];
                 ss += (r1[i] * q).powi(2) + (r2[i] * q).powi(2) + (r3[i] * q).powi(2);
             }
-            let dyno = (ss / (3 * N) as f64).sqrt();
+            let mut dyno = (ss / (3 * N) as f64).sqrt();
+            if newton_q {
+                // sum_j b_j dz_j = sum_m bt_m dw_m, then h d g / d y of it;
+                // sized against the quadrature increment of the iterate
+                let mut u = [0.0; N];
+                for i in 0..N {
+                    u[i] = k.bt[0] * r1[i] + k.bt[1] * r2[i] + k.bt[2] * r3[i];
+                }
+                let mut dq = [0.0; MAX_QUAD];
+                for (j, row) in self.warm.gjac.iter().enumerate().take(nq) {
+                    let mut d = 0.0;
+                    for i in 0..N {
+                        d += row[i] * u[i];
+                    }
+                    dq[j] = h * d;
+                }
+                let qi = if fused {
+                    step_dq(&k, h, gs, nq)
+                } else {
+                    [0.0; MAX_QUAD]
+                };
+                dyno = dyno.max(qc.norm(&dq, &qi, &[0.0; MAX_QUAD]));
+            }
             if !dyno.is_finite() {
                 return Attempt::Failed { hfac: 0.5 };
+            }
+            if check {
+                if dyno <= kappa {
+                    converged = true;
+                    break;
+                }
+                check = false;
             }
             if newt >= 1 {
                 let thq = dyno / dyn_old;
@@ -426,7 +572,7 @@ impl<const N: usize> Radau5<N> {
                 thq_old = thq;
                 if theta < 0.99 {
                     faccon = theta / (1.0 - theta);
-                    let rem = (maxit - 1 - newt) as i32;
+                    let rem = maxit.saturating_sub(1 + newt) as i32;
                     let dyth = faccon * dyno * theta.powi(rem) / kappa;
                     if dyth >= 1.0 && !rescue {
                         let qnewt = dyth.clamp(1e-4, 20.0);
@@ -450,10 +596,13 @@ impl<const N: usize> Radau5<N> {
                 }
             }
             newt += 1;
-            last_dw = dyno;
             if faccon * dyno <= kappa {
-                converged = true;
-                break;
+                if qc.on && !(fused && newton_q && dyno <= QUAD_CARRY_DW) {
+                    check = true;
+                } else {
+                    converged = true;
+                    break;
+                }
             }
         }
         if !converged {
@@ -462,12 +611,24 @@ impl<const N: usize> Radau5<N> {
         self.warm.faccon = faccon;
         self.warm.theta = if newt == 1 { 0.0 } else { theta };
 
+        // The integrands at the converged stages (quadrature control only;
+        // otherwise `quad_step` evaluates them): from the check's evaluation,
+        // or carried from the last iterate with d g / d y.
+        let mut f1_ok = false;
+        if qc.on {
+            if check {
+                *f1 = fs[2];
+                f1_ok = true;
+            } else {
+                self.carry_quad(gs, z, &z_prev, nq);
+            }
+        }
+
         // error estimate: (gamma/h_lu - J)^{-1} (f0 + gamma/h sum e_j z_j)
         let mut ew = [0.0; N];
         for i in 0..N {
             ew[i] = rtol * (scale[i] + y0[i].abs().max((y0[i] + z[2][i]).abs()));
         }
-        let gh = k.gamma / h;
         let mut ez = [0.0; N];
         for i in 0..N {
             ez[i] = gh * (k.e[0] * z[0][i] + k.e[1] * z[1][i] + k.e[2] * z[2][i]);
@@ -478,6 +639,21 @@ impl<const N: usize> Radau5<N> {
         }
         solve_real(&self.fac.e1, &self.fac.p1, &mut err_v);
         let mut err = wrms(&err_v, &ew);
+        // The quadratures as if they were states (q' = g(y), Jacobian row
+        // d g / d y, zero column): their estimate is the embedded quadrature
+        // h (gamma0 g(y0) + sum (bh_j - b_j) g(Y_j)) minus the Radau one, plus
+        // h gamma0 (d g / d y) times the filtered state estimate.
+        let mut dq_step = [0.0; MAX_QUAD];
+        let mut raw_q = [0.0; MAX_QUAD];
+        let mut prec = [0.0; MAX_QUAD];
+        if qc.on {
+            dq_step = step_dq(&k, h, gs, nq);
+            for j in 0..nq {
+                raw_q[j] = h * (k.bd[0] * gs[0][j] + k.bd[1] * gs[1][j] + k.bd[2] * gs[2][j]);
+            }
+            prec = self.quad_precision(qc, h, &ew);
+            err = err.max(self.quad_error(qc, h, g0, &raw_q, &err_v, &dq_step, &prec));
+        }
         if err >= 1.0 && retry_estimate {
             // second estimate through one more rhs at y0 + err (damps the
             // stiff components that the first one leaves too large)
@@ -486,7 +662,14 @@ impl<const N: usize> Radau5<N> {
                 yp[i] = y0[i] + err_v[i];
             }
             let mut fp = [0.0; N];
-            sys.rhs(t, &yp, &mut fp);
+            let mut gp = [0.0; MAX_QUAD];
+            if qc.on {
+                if !sys.rhs_and_quadrature(t, &yp, &mut fp, &mut gp[..nq]) {
+                    sys.quadrature(t, &yp, &mut gp[..nq]);
+                }
+            } else {
+                sys.rhs(t, &yp, &mut fp);
+            }
             self.stats.rhs_evals += 1;
             if all_finite(&fp) {
                 for i in 0..N {
@@ -494,6 +677,9 @@ impl<const N: usize> Radau5<N> {
                 }
                 solve_real(&self.fac.e1, &self.fac.p1, &mut err_v);
                 err = wrms(&err_v, &ew);
+                if qc.on {
+                    err = err.max(self.quad_error(qc, h, &gp, &raw_q, &err_v, &dq_step, &prec));
+                }
             } else {
                 err = f64::INFINITY;
             }
@@ -501,28 +687,82 @@ impl<const N: usize> Radau5<N> {
         if err.is_nan() {
             err = f64::INFINITY;
         }
-        // The integrands were evaluated before the last Newton update: carry
-        // them to the converged stages with d g / d y (the error is second
-        // order in that small update), or, without it, use them only if the
-        // update was negligible against the tolerance.
-        let fused = if fused && last_dw <= QUAD_REUSE_DW {
-            true
-        } else if fused && self.warm.gjac_valid && last_dw <= QUAD_LINEARIZE_DW {
-            let gj = &self.warm.gjac;
-            for s in 0..3 {
-                for (q, row) in gj.iter().enumerate().take(nq) {
-                    let mut d = 0.0;
-                    for i in 0..N {
-                        d += row[i] * (z[s][i] - z_prev[s][i]);
-                    }
-                    gs[s][q] += d;
+        Attempt::Done {
+            err,
+            newt,
+            fused: qc.on,
+            f1_ok,
+        }
+    }
+
+    /// `h sum_i |d g_k / d y_i| w_i`: what a state error of one tolerance
+    /// unit (weights `w`), held over a step of size `h`, moves each
+    /// quadrature by; the precision of the integral that the state tolerance
+    /// gives its integrand (0 without `d g / d y`).
+    fn quad_precision(&self, qc: &QuadCtl, h: f64, w: &[f64; N]) -> [f64; MAX_QUAD] {
+        let mut p = [0.0; MAX_QUAD];
+        if self.warm.gjac_valid {
+            for k in 0..qc.nq {
+                let mut s = 0.0;
+                for i in 0..N {
+                    s += self.warm.gjac[k][i].abs() * w[i];
                 }
+                p[k] = h * s;
             }
-            true
-        } else {
-            false
-        };
-        Attempt::Done { err, newt, fused }
+        }
+        p
+    }
+
+    /// Carries the integrands `gs` at the stages `y0 + z_prev` to `y0 + z`
+    /// with `d g / d y` of the last Jacobian.
+    fn carry_quad(
+        &self,
+        gs: &mut [[f64; MAX_QUAD]; 3],
+        z: &[[f64; N]; 3],
+        z_prev: &[[f64; N]; 3],
+        nq: usize,
+    ) {
+        let gj = &self.warm.gjac;
+        for s in 0..3 {
+            for (q, row) in gj.iter().enumerate().take(nq) {
+                let mut d = 0.0;
+                for i in 0..N {
+                    d += row[i] * (z[s][i] - z_prev[s][i]);
+                }
+                gs[s][q] += d;
+            }
+        }
+    }
+
+    /// Error estimate of the quadratures in their norm: `h gamma0 g_start +
+    /// raw_q + h gamma0 (d g / d y) err_y` (`g_start`: the integrands at the
+    /// step start, or at `y0 + err` for the second estimate), weighted with
+    /// `atol + rtol |dq_step| + prec`.
+    #[allow(clippy::too_many_arguments)]
+    fn quad_error(
+        &self,
+        qc: &QuadCtl,
+        h: f64,
+        g_start: &[f64; MAX_QUAD],
+        raw_q: &[f64; MAX_QUAD],
+        err_y: &[f64; N],
+        dq_step: &[f64; MAX_QUAD],
+        prec: &[f64; MAX_QUAD],
+    ) -> f64 {
+        let hg0 = h / self.k.gamma;
+        let mut e = [0.0; MAX_QUAD];
+        for j in 0..qc.nq {
+            e[j] = hg0 * g_start[j] + raw_q[j];
+            if self.warm.gjac_valid {
+                let mut d = 0.0;
+                for i in 0..N {
+                    d += self.warm.gjac[j][i] * err_y[i];
+                }
+                e[j] += hg0 * d;
+            }
+        }
+        let r = qc.norm(&e, dq_step, prec);
+        if r.is_nan() { f64::INFINITY } else { r }
     }
 
     /// Whether a call from `(t0, y, quad)` continues the previous one (see
@@ -567,6 +807,7 @@ impl<const N: usize> Radau5<N> {
         if !scale.iter().all(|s| s.is_finite() && *s > 0.0) {
             return Err(SolverError::InvalidInput("scale() must be finite and > 0"));
         }
+        let qc = QuadCtl::new(nq, sys.quadrature_scale(), rtol)?;
 
         if !continuing {
             self.warm.pend = false;
@@ -584,6 +825,11 @@ impl<const N: usize> Radau5<N> {
             t = self.warm.cont_t1;
             *y = self.warm.cont_y1;
             *quad = self.warm.pend_q1;
+            if self.warm.f_end_valid {
+                // f and g at the step end, from its last stage
+                f0 = self.warm.f_end;
+                have_f0 = true;
+            }
         } else if self.warm.f_end_valid {
             f0 = self.warm.f_end;
             have_f0 = true;
@@ -600,6 +846,10 @@ impl<const N: usize> Radau5<N> {
             }
         } else if nq > 0 {
             g0 = self.warm.g_end;
+            g0_ok = true;
+        }
+        if qc.on && !g0_ok {
+            sys.quadrature(t, y, &mut g0[..nq]);
             g0_ok = true;
         }
 
@@ -645,6 +895,8 @@ impl<const N: usize> Radau5<N> {
         let mut last_rejected = false;
         let mut z = [[0.0; N]; 3];
         let mut gs = [[0.0; MAX_QUAD]; 3];
+        // f at the last stage of the step attempt, when it was evaluated there
+        let mut f1 = [0.0; N];
         let mut jac_fresh = false;
         // Steps may go past t_end (answered from the dense output) only when
         // calls are seen to continue each other; otherwise the last step is
@@ -685,7 +937,7 @@ impl<const N: usize> Radau5<N> {
                 return Err(SolverError::TooManySteps { t });
             }
             if !self.warm.jac_valid || (self.warm.need_jac && !jac_fresh) {
-                if !self.compute_jac(sys, t, y, &f0, g0_ok.then_some(&g0), nq, &scale) {
+                if !self.compute_jac(sys, t, y, &f0, g0_ok.then_some(&g0), nq, &scale, qc.on) {
                     return Err(SolverError::NonFinite { t });
                 }
                 self.warm.need_jac = false;
@@ -696,7 +948,8 @@ impl<const N: usize> Radau5<N> {
                 let retry = self.warm.first || last_rejected;
                 let rescue = failures >= 2;
                 self.attempt(
-                    sys, t, h, y, &f0, &scale, rtol, retry, rescue, &mut z, nq, &mut gs,
+                    sys, t, h, y, &f0, &scale, rtol, retry, rescue, &mut z, &qc, &g0, &mut gs,
+                    &mut f1,
                 )
             } else {
                 Attempt::Failed { hfac: 0.5 }
@@ -720,7 +973,12 @@ impl<const N: usize> Radau5<N> {
                     self.warm.have_hist = false;
                     last_rejected = true;
                 }
-                Attempt::Done { err, newt, fused } => {
+                Attempt::Done {
+                    err,
+                    newt,
+                    fused,
+                    f1_ok,
+                } => {
                     let fac = SAFETY.min(
                         SAFETY * f64::from(2 * st.max_newton_iters + 1)
                             / f64::from(2 * st.max_newton_iters + newt),
@@ -780,6 +1038,7 @@ impl<const N: usize> Radau5<N> {
                         }
                         self.warm.cont_valid = false;
                         let t_before = t;
+                        let mut f1_next = false;
                         match loc {
                             Some(loc) if over && loc.t > t_end => {
                                 // The step went past t_end and has an event
@@ -788,10 +1047,35 @@ impl<const N: usize> Radau5<N> {
                                 *quad = q_start;
                                 may_overshoot = false;
                             }
-                            Some(loc) => {
-                                // truncate the step at the event
+                            None if over
+                                && qc.on
+                                && !self.dense_quad_ok(
+                                    &qc,
+                                    h,
+                                    (t_end - t) / h,
+                                    &g_start,
+                                    &gs,
+                                    &step_dq(&k, h, &gs, nq),
+                                    &state_weights(&scale, y, &y1, rtol),
+                                ) =>
+                            {
+                                // The quadratures' dense output is not
+                                // accurate enough where the next calls would
+                                // read it: take a step cut at t_end instead.
                                 *quad = q_start;
-                                quad_on_dense(sys, nq, t, loc.t - t, dense, quad);
+                                may_overshoot = false;
+                            }
+                            Some(loc) => {
+                                // truncate the step at the event; the
+                                // quadratures from the stage integrands,
+                                // consistent with the state there
+                                let wq = k.stage_weights((loc.t - t) / h);
+                                *quad = q_start;
+                                for j in 0..nq {
+                                    let acc =
+                                        wq[0] * gs[0][j] + wq[1] * gs[1][j] + wq[2] * gs[2][j];
+                                    quad[j] += h * acc;
+                                }
                                 let stop = counter.handle(sys, &loc, y, &st)?;
                                 self.stats.events += u64::from(loc.fired.count_ones());
                                 t = loc.t;
@@ -829,18 +1113,40 @@ impl<const N: usize> Radau5<N> {
                                     }
                                     self.warm.pend_q0 = q_start;
                                     self.warm.pend_q1 = *quad;
+                                    // f and g at the step end for the call
+                                    // that resumes it (the last stage is at
+                                    // t + 1.0 h = t_new, y1 = y0 + z_3)
+                                    self.warm.f_end_valid = f1_ok;
+                                    if f1_ok {
+                                        self.warm.f_end = f1;
+                                        self.warm.g_end = gs[2];
+                                    }
                                     self.pending_output(t_end, y, quad, nq);
                                     self.warm.pend = true;
                                     t = t_end;
                                 } else {
                                     *y = y1;
+                                    // the step ends where its last stage is
+                                    // (t + 1.0 h): f there is already known
+                                    f1_next = f1_ok && t_new == t + k.c[2] * h;
                                     t = t_new;
                                 }
                             }
                         }
                         if t < t_end && t != t_before {
-                            g0_ok = sys.rhs_and_quadrature(t, y, &mut f0, &mut g0[..nq]) && nq > 0;
-                            self.stats.rhs_evals += 1;
+                            if f1_next {
+                                f0 = f1;
+                                g0 = gs[2];
+                                g0_ok = nq > 0;
+                            } else {
+                                g0_ok =
+                                    sys.rhs_and_quadrature(t, y, &mut f0, &mut g0[..nq]) && nq > 0;
+                                self.stats.rhs_evals += 1;
+                            }
+                            if qc.on && !g0_ok {
+                                sys.quadrature(t, y, &mut g0[..nq]);
+                                g0_ok = true;
+                            }
                             if !all_finite(&f0) {
                                 return Err(SolverError::NonFinite { t });
                             }
@@ -902,14 +1208,49 @@ impl<const N: usize> Radau5<N> {
         let th = (t - w.cont_t0) / w.cont_h;
         eval_cont(&w.cont, &self.k.c, th, y);
         *quad = w.pend_q0;
-        let wq = self.k.quad_weights(th);
+        let wq = self.k.stage_weights(th);
         for j in 0..nq {
             let mut acc = 0.0;
-            for (i, wi) in wq.iter().enumerate() {
-                acc += wi * w.gq[i][j];
+            for (s, ws) in wq.iter().enumerate() {
+                acc += ws * w.gq[s + 1][j];
             }
             quad[j] += w.cont_h * acc;
         }
+    }
+
+    /// Whether the dense output of the quadratures of the step just taken
+    /// (`gs`: integrands at the stages, `g_start` at its start) is within
+    /// the tolerance from `theta_a` to the step end, where later calls may
+    /// be answered from it. The dense output integrates the quadratic
+    /// through the stage integrands (consistent with the state's
+    /// collocation polynomial); the cubic that also passes through
+    /// `g_start` differs from it by `(g_start - P(0)) l_0(s)`, whose
+    /// integral `h (g_start - P(0)) W_0(theta)` is taken as the error.
+    /// `W_0` vanishes at 0 and 1 and has its extremes at `c1` and `c2`.
+    #[allow(clippy::too_many_arguments)]
+    fn dense_quad_ok(
+        &self,
+        qc: &QuadCtl,
+        h: f64,
+        theta_a: f64,
+        g_start: &[f64; MAX_QUAD],
+        gs: &[[f64; MAX_QUAD]; 3],
+        dq_step: &[f64; MAX_QUAD],
+        ew: &[f64; N],
+    ) -> bool {
+        let k = &self.k;
+        let mut wmax = k.quad_weights(theta_a)[0].abs();
+        for &c in &k.c[..2] {
+            if c > theta_a {
+                wmax = wmax.max(k.quad_weights(c)[0].abs());
+            }
+        }
+        let mut e = [0.0; MAX_QUAD];
+        for j in 0..qc.nq {
+            let p0 = k.lag3[0][0] * gs[0][j] + k.lag3[1][0] * gs[1][j] + k.lag3[2][0] * gs[2][j];
+            e[j] = h * (g_start[j] - p0) * wmax;
+        }
+        qc.norm(&e, dq_step, &self.quad_precision(qc, h, ew)) <= 1.0
     }
 
     /// Stores the collocation polynomial of the step `y0 -> y0 + z_3` as
@@ -1190,6 +1531,29 @@ impl<const N: usize> Integrator<N> for Radau5<N> {
         }
         Ok(())
     }
+}
+
+/// Error weights `rtol (scale_i + max(|y0_i|, |y1_i|))` of a step.
+fn state_weights<const N: usize>(
+    scale: &[f64; N],
+    y0: &[f64; N],
+    y1: &[f64; N],
+    rtol: f64,
+) -> [f64; N] {
+    let mut w = [0.0; N];
+    for i in 0..N {
+        w[i] = rtol * (scale[i] + y0[i].abs().max(y1[i].abs()));
+    }
+    w
+}
+
+/// The Radau quadrature increment `h sum_j b_j g(Y_j)` of a step.
+fn step_dq(k: &RadauCoeffs, h: f64, gs: &[[f64; MAX_QUAD]; 3], nq: usize) -> [f64; MAX_QUAD] {
+    let mut dq = [0.0; MAX_QUAD];
+    for j in 0..nq {
+        dq[j] = h * (k.a[2][0] * gs[0][j] + k.a[2][1] * gs[1][j] + k.a[2][2] * gs[2][j]);
+    }
+    dq
 }
 
 /// Validates the common `integrate` arguments.

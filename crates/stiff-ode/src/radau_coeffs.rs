@@ -32,6 +32,16 @@ pub(crate) struct RadauCoeffs {
     /// Monomial coefficients of the Lagrange basis on the nodes
     /// `(0, c1, c2, 1)`: `l_i(s) = sum_k lag[i][k] s^k`.
     pub lag: [[f64; 4]; 4],
+    /// Monomial coefficients of the Lagrange basis on the stage nodes
+    /// `(c1, c2, 1)`: the derivative of the collocation polynomial is
+    /// `u'(t0 + s h) = sum_j f(Y_j) lag3[j](s)`.
+    pub lag3: [[f64; 3]; 3],
+    /// `bh - b`: embedded minus Radau weights on the stage values (the
+    /// embedded formula adds `gamma0` on the value at the step start).
+    pub bd: [f64; 3],
+    /// `T^T b`: the Radau weights in the transformed Newton coordinates, so
+    /// that `sum_j b_j dz_j = sum_m bt_m dw_m`.
+    pub bt: [f64; 3],
 }
 
 #[derive(Clone, Copy)]
@@ -156,6 +166,12 @@ impl RadauCoeffs {
             bh[i] = (0..3).map(|k| vi[i][k] * rhs[k]).sum();
         }
         let b = a[2];
+        let bd = [bh[0] - b[0], bh[1] - b[1], bh[2] - b[2]];
+        let bt = [
+            (0..3).map(|s| b[s] * t[s][0]).sum(),
+            (0..3).map(|s| b[s] * t[s][1]).sum(),
+            (0..3).map(|s| b[s] * t[s][2]).sum(),
+        ];
         let mut e = [0.0; 3];
         for j in 0..3 {
             e[j] = (0..3).map(|i| m[i][j] * (bh[i] - b[i])).sum();
@@ -181,6 +197,25 @@ impl RadauCoeffs {
                 li[d] = p[d] / den;
             }
         }
+        // Lagrange basis on (c1, c2, 1)
+        let mut lag3 = [[0.0; 3]; 3];
+        for (i, li) in lag3.iter_mut().enumerate() {
+            let mut p = [1.0, 0.0, 0.0];
+            let mut den = 1.0;
+            for (j, &nj) in c.iter().enumerate() {
+                if j == i {
+                    continue;
+                }
+                for d in (0..3).rev() {
+                    let lower = if d > 0 { p[d - 1] } else { 0.0 };
+                    p[d] = lower - nj * p[d];
+                }
+                den *= c[i] - nj;
+            }
+            for d in 0..3 {
+                li[d] = p[d] / den;
+            }
+        }
         Self {
             c,
             gamma,
@@ -191,7 +226,29 @@ impl RadauCoeffs {
             e,
             a,
             lag,
+            lag3,
+            bd,
+            bt,
         }
+    }
+
+    /// `int_0^theta lag3_j(s) ds`: weights of the stage values for the
+    /// integral over the first `theta` of a step of the quadratic through
+    /// them. For the state this is the collocation polynomial itself
+    /// (`u(theta) = y0 + h sum_j w_j f(Y_j)`), so quadratures formed with
+    /// these weights are consistent with the state's dense output (a linear
+    /// invariant of the ODE holds between them exactly, as at step ends); at
+    /// `theta = 1` they are the Radau weights `b`.
+    pub fn stage_weights(&self, theta: f64) -> [f64; 3] {
+        let mut w = [0.0; 3];
+        for (wi, li) in w.iter_mut().zip(&self.lag3) {
+            let mut acc = 0.0;
+            for d in (0..3).rev() {
+                acc = acc * theta + li[d] / (d + 1) as f64;
+            }
+            *wi = acc * theta;
+        }
+        w
     }
 
     /// `int_0^theta l_i(s) ds` for the Lagrange basis on `(0, c1, c2, 1)`:
@@ -249,6 +306,36 @@ mod tests {
                 let want = th.powi(m + 1) / f64::from(m + 1);
                 assert!((got - want).abs() < 1e-14, "{th} {m}: {got} {want}");
             }
+        }
+    }
+
+    #[test]
+    fn stage_weights_integrate_quadratics_and_end_in_b() {
+        let k = RadauCoeffs::new();
+        for th in [0.0, 0.2, 0.5, 0.9, 1.0] {
+            let w = k.stage_weights(th);
+            for m in 0..3 {
+                let got: f64 = (0..3).map(|j| w[j] * k.c[j].powi(m)).sum();
+                let want = th.powi(m + 1) / f64::from(m + 1);
+                assert!((got - want).abs() < 1e-14, "{th} {m}: {got} {want}");
+            }
+        }
+        let w1 = k.stage_weights(1.0);
+        for j in 0..3 {
+            assert!((w1[j] - k.a[2][j]).abs() < 1e-15);
+        }
+        // the embedded weights: gamma0 + sum bh = 1, exact for s and s^2
+        let g0 = 1.0 / k.gamma;
+        let bh: Vec<f64> = (0..3).map(|j| k.bd[j] + k.a[2][j]).collect();
+        assert!((g0 + bh.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+        for m in 1..3 {
+            let got: f64 = (0..3).map(|j| bh[j] * k.c[j].powi(m)).sum();
+            assert!((got - 1.0 / f64::from(m + 1)).abs() < 1e-14);
+        }
+        // bt = T^T b
+        for m in 0..3 {
+            let want: f64 = (0..3).map(|s| k.a[2][s] * k.t[s][m]).sum();
+            assert_eq!(k.bt[m], want);
         }
     }
 

@@ -74,7 +74,8 @@ pub trait OdeSystem<const N: usize> {
     /// `q_k = int g_k(t, y) dt` that do not feed back into the rhs (e.g.
     /// cumulative volumes, m^3 from flows in m^3/s). They are integrated with
     /// the method's own weights (Radau: the stage values, order 5; RK4: the
-    /// stages, order 4) and are not error controlled.
+    /// stages, order 4); Radau5 puts them under error control if the system
+    /// gives [`quadrature_scale`](OdeSystem::quadrature_scale).
     fn n_quadratures(&self) -> usize {
         0
     }
@@ -82,16 +83,50 @@ pub trait OdeSystem<const N: usize> {
     /// Integrands `dq[k] = g_k(t, y)` for `k < n_quadratures()`.
     fn quadrature(&mut self, _t: f64, _y: &[f64; N], _dq: &mut [f64]) {}
 
+    /// Nominal magnitude of each quadrature (`> 0`, the unit of `q_k`), to
+    /// put the quadratures under error control; `None` (the default) leaves
+    /// them uncontrolled (they then follow the state's accuracy). An entry of
+    /// `f64::INFINITY` leaves that component uncontrolled. Called once per
+    /// `integrate` call; ignored by RK4.
+    ///
+    /// With `Some(s)`, Radau5 measures the increment of quadrature `k` over a
+    /// step, `dq_k`, with the weight `rtol * (s_k + |dq_k|)`:
+    ///
+    /// * in the simplified-Newton stopping test (the update of the stage
+    ///   values carried to `dq` through `d g / d y` from the last FD
+    ///   Jacobian). Where the converged stages are evaluated anyway, the next
+    ///   Newton update is solved for and must be below the Newton tolerance
+    ///   too (a measured, not a predicted, iteration error);
+    /// * in the embedded error estimate (as if the quadratures were states),
+    ///   where the weight also includes `h sum_i |d g_k / d y_i| w_i` (`w` the
+    ///   state's error weights): the precision of the integral that the state
+    ///   tolerance gives the integrand;
+    /// * in the test that lets a step go past `t_end` and answer later calls
+    ///   from its dense output (same weights as the error estimate).
+    ///
+    /// Useful where an integrand is a steep function of stiff states (a flow
+    /// through a small orifice near zero pressure drop): a stage error far
+    /// below the state tolerance, times `h |df/dy|`, can there be a large
+    /// error of the integral, and a conservation law between the quadratures
+    /// and the state (the valve's volume balance) fails. The Newton test is
+    /// what restores such a law (for the converged collocation solution it
+    /// holds between the Radau quadratures and the state by construction);
+    /// the error estimate bounds the quadratures' own truncation error.
+    fn quadrature_scale(&self) -> Option<[f64; MAX_QUAD]> {
+        None
+    }
+
     /// The right-hand side and, where they come at no extra cost, the
     /// quadrature integrands at the same point. Writes `f(t, y)` into `dydt`
     /// and returns `true` if it also wrote `dq[k] = g_k(t, y)` for
     /// `k < n_quadratures()` (`dq.len() == n_quadratures()`).
     ///
     /// The default calls [`rhs`](OdeSystem::rhs) only and returns `false`.
-    /// Override it when one evaluation gives both (the Radau Newton iteration
-    /// then reuses the integrands of its last iterate when that iterate is
-    /// within 1 % of the tolerance of the converged stages, saving the
-    /// quadrature evaluations of a step).
+    /// Override it when one evaluation gives both: Radau5 then gets the
+    /// integrands at f(t0), along the FD Jacobian (their `d g / d y`), and,
+    /// with [`quadrature_scale`](OdeSystem::quadrature_scale), at every
+    /// Newton iterate, which saves the separate quadrature evaluations of a
+    /// step.
     fn rhs_and_quadrature(
         &mut self,
         t: f64,
