@@ -57,6 +57,18 @@ pub const X_MARGIN_REL: f64 = 1e-9;
 pub const V_MARGIN_M_S: f64 = 1e-10;
 /// Force margin of a break-away, N (about 1e-11 of the spring force, well above its rounding).
 pub const F_MARGIN_N: f64 = 1e-9;
+/// Static friction exceeds the Coulomb (sliding) friction `F_c` by this fraction. With equal
+/// static and sliding friction a spool creeping on a slow pressure ramp broke away and stuck
+/// again on the microsecond scale of the pressure modes (over 1000 stick-slip cycles in a 2 ms
+/// step of the test rig's sweep with `F_c = 5 N`); with 0.1 % more force needed to break away
+/// each cycle has to wait for the ramp (about 1 ms), and the hysteresis changes by about 0.1 %
+/// of its friction part.
+pub const STICTION_EXCESS: f64 = 1e-3;
+
+/// The net force (N) a resting spool must exceed to break away, for Coulomb friction `f_c_n`.
+pub fn break_away_force(f_c_n: f64) -> f64 {
+    f_c_n * (1.0 + STICTION_EXCESS) + F_MARGIN_N
+}
 
 /// What one contact event function watches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -70,9 +82,9 @@ pub enum ContactEvent {
         /// Sign of the velocity before the reversal.
         dir: i8,
     },
-    /// The net force overcoming friction toward +x (g = F_c + margin - F).
+    /// The net force overcoming static friction toward +x (g = break-away force - F).
     BreakAwayRight,
-    /// The net force overcoming friction toward -x (g = F_c + margin + F).
+    /// The net force overcoming static friction toward -x (g = break-away force + F).
     BreakAwayLeft,
 }
 
@@ -106,20 +118,21 @@ pub fn event_value(
         ContactEvent::HitLeft => x_m + x_margin,
         ContactEvent::HitRight => x_max_m + x_margin - x_m,
         ContactEvent::Reverse { dir } => f64::from(dir) * v_m_s + V_MARGIN_M_S,
-        ContactEvent::BreakAwayRight => -(f_net_n - f_c_n - F_MARGIN_N),
-        ContactEvent::BreakAwayLeft => -(-f_net_n - f_c_n - F_MARGIN_N),
+        ContactEvent::BreakAwayRight => break_away_force(f_c_n) - f_net_n,
+        ContactEvent::BreakAwayLeft => break_away_force(f_c_n) + f_net_n,
     }
 }
 
 /// The mode a spool at rest (v = 0) at `x_m` takes under net force `f_net_n`: it moves if the
-/// force overcomes friction (plus [`F_MARGIN_N`]) in an allowed direction, otherwise it rests
+/// force reaches [`break_away_force`] in an allowed direction, otherwise it rests
 /// (on a stop or stuck), so that the break-away functions of the resting mode start negative.
 pub fn mode_at_rest(x_m: f64, f_net_n: f64, x_max_m: f64, f_c_n: f64) -> Contact {
     let at_left = x_m <= 0.0;
     let at_right = x_m >= x_max_m;
-    if f_net_n >= f_c_n + F_MARGIN_N && !at_right {
+    let f_break = break_away_force(f_c_n);
+    if f_net_n >= f_break && !at_right {
         Contact::Moving { dir: 1 }
-    } else if f_net_n <= -f_c_n - F_MARGIN_N && !at_left {
+    } else if f_net_n <= -f_break && !at_left {
         Contact::Moving { dir: -1 }
     } else if at_left {
         Contact::LeftStop
