@@ -7,6 +7,7 @@
 #   make test    format and lint checks, Rust tests, pack the FMU, Python tests against the FMU
 #   make fmu     build and pack target/fmu/PCFlowControlValve.fmu
 #   make bench   cargo bench --bench fig6
+#   make reliability  the long reliability runs (fuzzing, API sequences, stress, valgrind; ~45 min)
 #   make clean   remove build outputs (target/); `make distclean` also removes .venv
 
 SHELL := /bin/bash
@@ -25,13 +26,14 @@ export FMU_PATH := $(abspath $(FMU))
 
 PACK := $(CARGO) run --release -p fmu-pack
 
-.PHONY: help bootstrap fmu test demo bench clean distclean
+.PHONY: help bootstrap fmu test demo bench reliability clean distclean
 
 help:
 	@echo "make demo       pack the FMU and write the report to $(REPORT)"
 	@echo "make test       fmt, clippy, cargo test, pack the FMU, pytest tests/python"
 	@echo "make fmu        build and pack $(FMU)"
 	@echo "make bench      cargo bench --bench fig6"
+	@echo "make reliability  long runs: scripts/reliability all (about 45 min; docs/RELIABILITY.md)"
 	@echo "make clean      remove target/ (make distclean also removes .venv)"
 
 bootstrap:
@@ -75,6 +77,10 @@ demo: fmu
 bench: bootstrap
 	@echo "==> bench: cargo bench --bench fig6"
 	$(CARGO) bench --bench fig6
+
+reliability: bootstrap
+	@echo "==> reliability: scripts/reliability all (fuzzing, API sequences, stress, valgrind)"
+	bash scripts/reliability all
 
 clean:
 	@echo "==> clean: cargo clean (removes $(TARGET_DIR)/, with the FMU and the report)"
