@@ -63,7 +63,7 @@ fn default_h_c_gives_15_lpm_at_2_mpa() {
 fn steady_state_has_zero_derivatives_and_does_not_drift() {
     let p = defaults();
     let g = Geometry::new(&p).unwrap();
-    let nominal = [g.x_max, 0.1, 1e6, 1e6, 1e6];
+    let nominal = g.state_nominal();
     for (dp, h_c) in [
         (2e6, h_c_15()),
         (8e6, h_c_15()),

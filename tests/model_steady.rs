@@ -16,7 +16,7 @@ fn defaults() -> Parameters {
 fn steady_state_exists_everywhere_and_is_an_equilibrium() {
     let p = defaults();
     let g = Geometry::new(&p).unwrap();
-    let nominal = [g.x_max, 0.1, 1e6, 1e6, 1e6];
+    let nominal = g.state_nominal();
     let mut seen = [false; 4];
     for i in 0..=30 {
         for &p_d in &[0.0, P_ATM, 5e6] {

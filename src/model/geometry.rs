@@ -284,6 +284,13 @@ impl Geometry {
         })
     }
 
+    /// Nominal magnitude of each state `[x, v, psi_m, psi_c, psi_p]` (m, m/s, Pa): the stroke,
+    /// a stroke per 10 ms, 1 MPa. The integrator's absolute tolerances and finite-difference
+    /// increments, and the time increment of the output derivatives, are relative to it.
+    pub fn state_nominal(&self) -> [f64; 5] {
+        [self.x_max, 0.1, 1e6, 1e6, 1e6]
+    }
+
     /// Largest needle opening for which Eq. 3's annulus stays positive, m.
     pub fn h_c_limit(&self) -> f64 {
         self.d_c / self.half_sin_2theta_c

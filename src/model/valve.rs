@@ -188,8 +188,7 @@ impl OdeSystem<N_STATES> for System<'_> {
     }
 
     fn scale(&self) -> [f64; N_STATES] {
-        // Nominal magnitudes: the stroke, a stroke per 10 ms, 1 MPa.
-        [self.geo.x_max, 0.1, 1e6, 1e6, 1e6]
+        self.geo.state_nominal()
     }
 
     fn n_events(&self) -> usize {
@@ -745,7 +744,7 @@ impl Valve {
         dq[Q_OUT] = e.q_d;
         dq[Q_WORK] = e.work_rate;
         // A time increment that moves every state by about 1e-6 of its nominal size.
-        let nominal = [self.geo.x_max, 0.1, 1e6, 1e6, 1e6];
+        let nominal = self.geo.state_nominal();
         let mut speed: f64 = 0.0;
         for i in 0..N_STATES {
             speed = speed.max(dydt[i].abs() / nominal[i]);
