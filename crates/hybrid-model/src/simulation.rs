@@ -153,6 +153,25 @@ impl<const N: usize> Solver<N> {
         }
     }
 
+    /// What a rollback of a step needs (Radau: its warm state and counters, not the whole
+    /// solver).
+    fn checkpoint(&self) -> SolverCheckpoint<N> {
+        match self {
+            Solver::Radau(r) => SolverCheckpoint::Radau(r.checkpoint()),
+            Solver::Rk4(r) => SolverCheckpoint::Rk4(r.clone()),
+            Solver::Quadrature => SolverCheckpoint::Quadrature,
+        }
+    }
+
+    /// Back to `cp` (taken from this solver).
+    fn rollback(&mut self, cp: &SolverCheckpoint<N>) {
+        match (self, cp) {
+            (Solver::Radau(r), SolverCheckpoint::Radau(c)) => r.rollback(c),
+            (s @ Solver::Rk4(_), SolverCheckpoint::Rk4(c)) => *s = Solver::Rk4(c.clone()),
+            _ => {}
+        }
+    }
+
     fn stats(&self) -> Stats {
         match self {
             Solver::Radau(r) => *r.stats(),
@@ -177,6 +196,15 @@ impl<const N: usize> Solver<N> {
             Solver::Quadrature => Err(SolverError::BadWarmState("no warm state expected")),
         }
     }
+}
+
+/// The solver's part of a step's rollback copy.
+#[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)] // inline so a rollback copy does not allocate
+enum SolverCheckpoint<const N: usize> {
+    Radau(stiff_ode::Checkpoint<N>),
+    Rk4(Rk4<N>),
+    Quadrature,
 }
 
 /// Nodes and weights of 5-point Gauss-Legendre quadrature on `[0, 1]`.
@@ -255,6 +283,9 @@ pub struct Simulation<M: HybridModel<N>, const N: usize> {
     /// Model Exchange: time of the last accepted point (initialization, event, completed
     /// integrator step), s; time may not be set before it.
     t_accepted: f64,
+    /// Declared `[min, max]` of each continuous input (unbounded where none is declared), in
+    /// the input's unit: looked up once, not at every step.
+    input_ranges: [(f64, f64); MAX_INPUTS],
 }
 
 /// Inputs at `t` for values `u0` at `t0` moving along `rates` (Taylor polynomial).
@@ -285,23 +316,29 @@ struct Ode<'a, M: HybridModel<N>, const N: usize> {
     switches: &'a mut Switches<M::Mode>,
     /// An event update that failed: the step is abandoned with this message.
     failure: Option<String>,
+    /// No input moves (all rates zero): the inputs are `u0` throughout.
+    still: bool,
 }
 
 impl<M: HybridModel<N>, const N: usize> Ode<'_, M, N> {
     const N_U: usize = M::INPUTS.len();
 
     fn u(&self, t: f64) -> [f64; MAX_INPUTS] {
+        if self.still {
+            return self.u0;
+        }
         inputs_along(&self.u0, self.rates, Self::N_U, self.t0, t)
     }
 
     fn eval(&self, t: f64, y: &[f64; N], dy: &mut [f64; N], dq: &mut [f64]) {
-        let u = self.u(t);
-        let at = At {
-            t,
-            u: &u[..Self::N_U],
-            y,
-            quad: &[],
+        let moved;
+        let u = if self.still {
+            &self.u0[..Self::N_U]
+        } else {
+            moved = self.u(t);
+            &moved[..Self::N_U]
         };
+        let at = At { t, u, y, quad: &[] };
         self.model.derivatives(&at, dy, dq);
     }
 }
@@ -447,6 +484,12 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
             cache: OutputCache::default(),
             z_accepted: [1.0; MAX_EVENTS],
             t_accepted: f64::MIN,
+            input_ranges: std::array::from_fn(|i| {
+                M::INPUTS
+                    .get(i)
+                    .and_then(|&vr| M::DESCRIPTION.real(vr))
+                    .map_or((f64::NEG_INFINITY, f64::INFINITY), |v| (v.min, v.max))
+            }),
         }
     }
 
@@ -621,6 +664,9 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
     /// declared `[min, max]`: checks the end of the step and, for a second derivative, the
     /// extremum inside it.
     fn check_input_ramps(&self, h_s: f64) -> Result<(), String> {
+        if !self.inputs_move() {
+            return Ok(());
+        }
         let u = self.inputs();
         for (i, &vr) in M::INPUTS.iter().enumerate() {
             let [r1, r2] = self.rates[i];
@@ -650,8 +696,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
 
     /// The discrete update at the current point with nothing fired (inputs set since the
     /// last step, a time event), recorded in the switch log.
-    fn settle(&mut self, fired: &[bool]) -> ModelResult<bool> {
-        let u = self.inputs();
+    fn settle(&mut self, u: &[f64; MAX_INPUTS], fired: &[bool]) -> ModelResult<bool> {
         let before = self.model.mode();
         let changed = self
             .model
@@ -676,27 +721,18 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
             )));
         }
         self.check_input_ramps(h_s).map_err(StepError::Refused)?;
-        // Everything a step changes, copied without allocating.
-        let saved = (
-            self.model.clone(),
-            self.t,
-            self.y,
-            self.quad,
-            self.solver.clone(),
-            self.z_accepted,
-            self.t_accepted,
-        );
+        // Everything a step changes, copied without allocating (of the integrator only what
+        // a rollback needs). A step changes neither z_accepted nor the inputs' rates.
+        let model = self.model.clone();
+        let (t, y, quad, t_accepted) = (self.t, self.y, self.quad, self.t_accepted);
+        let solver = self.solver.as_ref().map(Solver::checkpoint);
         let result = self.step_inner(h_s);
         if result.is_err() {
-            (
-                self.model,
-                self.t,
-                self.y,
-                self.quad,
-                self.solver,
-                self.z_accepted,
-                self.t_accepted,
-            ) = saved;
+            self.model = model;
+            (self.t, self.y, self.quad, self.t_accepted) = (t, y, quad, t_accepted);
+            if let (Some(s), Some(cp)) = (self.solver.as_mut(), solver.as_ref()) {
+                s.rollback(cp);
+            }
             self.switches.clear();
             self.cache.valid = false;
         }
@@ -706,11 +742,12 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
     fn step_inner(&mut self, h_s: f64) -> Result<(), StepError> {
         self.switches.clear();
         let nz = Self::n_z();
-        self.settle(&[false; MAX_EVENTS][..nz])
+        // The inputs as the model holds them (a discrete update does not change them).
+        let u0 = self.inputs();
+        self.settle(&u0, &[false; MAX_EVENTS][..nz])
             .map_err(|e| StepError::Failed(format!("update at the step start: {e}")))?;
         let t0 = self.t;
         let t_end = t0 + h_s;
-        let u0 = self.inputs();
         {
             // A refusal leaves the model changed: do_step restores the whole step's copy.
             let at = At {
@@ -725,6 +762,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         }
         let tol = TIME_EVENT_TOLERANCE * t_end.abs().max(h_s);
         let mut t = t0;
+        let mut held = u0;
         while t < t_end {
             let t_next = match self.model.next_time_event(t) {
                 Some(te) if te > t && te < t_end - tol => te,
@@ -734,16 +772,18 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
             t = t_next;
             if t < t_end {
                 self.t = t;
-                self.write_inputs(&inputs_along(&u0, &self.rates, Self::N_U, t0, t));
-                self.settle(&[false; MAX_EVENTS][..nz])
+                self.write_inputs(&mut held, &inputs_along(&u0, &self.rates, Self::N_U, t0, t));
+                self.settle(&held, &[false; MAX_EVENTS][..nz])
                     .map_err(|e| StepError::Failed(format!("time event at t = {t} s: {e}")))?;
             }
         }
         self.t = t_end;
-        self.write_inputs(&inputs_along(&u0, &self.rates, Self::N_U, t0, t_end));
-        let u = self.inputs();
+        self.write_inputs(
+            &mut held,
+            &inputs_along(&u0, &self.rates, Self::N_U, t0, t_end),
+        );
         self.model
-            .check(&self.point(&u))
+            .check(&self.point(&held))
             .map_err(StepError::Failed)?;
         self.cache.valid = false;
         // Only Model Exchange compares event indicators against an accepted point; a step
@@ -760,7 +800,11 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         t_a: f64,
         t_b: f64,
     ) -> Result<(), StepError> {
-        let mut solver = self.solver.take().expect("initialized");
+        let still = !self.inputs_move();
+        // Borrowed in place: moving the solver out and back would copy it twice.
+        let Some(solver) = self.solver.as_mut() else {
+            return Err(StepError::Failed("the model is not initialized".to_owned()));
+        };
         let mut ode = Ode {
             model: &mut self.model,
             t0,
@@ -768,27 +812,37 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
             rates: &self.rates,
             switches: &mut self.switches,
             failure: None,
+            still,
         };
         let result = solver.integrate(&mut ode, t_a, &mut self.y, &mut self.quad, t_b);
         let failure = ode.failure.take();
-        self.solver = Some(solver);
         if let Some(f) = failure {
             return Err(StepError::Failed(f));
         }
         result.map_err(|e| StepError::Failed(format!("integrator failed: {e}")))
     }
 
-    /// Writes input values reached along the derivatives back into the model, each taken
-    /// onto its declared range where rounding put it a hair outside.
-    fn write_inputs(&mut self, u: &[f64; MAX_INPUTS]) {
+    /// Writes input values `u` reached along the derivatives back into the model, each taken
+    /// onto its declared range where rounding put it a hair outside. `held` is what the model
+    /// holds (and is updated): an input whose value does not change is not set again.
+    fn write_inputs(&mut self, held: &mut [f64; MAX_INPUTS], u: &[f64; MAX_INPUTS]) {
         for (i, &vr) in M::INPUTS.iter().enumerate() {
-            let v = M::DESCRIPTION
-                .real(vr)
-                .and_then(|var| within_bounds(u[i], var.min, var.max))
-                .unwrap_or(u[i]);
+            let (min, max) = self.input_ranges[i];
+            let v = within_bounds(u[i], min, max).unwrap_or(u[i]);
+            if v.to_bits() == held[i].to_bits() {
+                continue;
+            }
             // Checked in range before the step: the model takes it.
             let _ = self.model.set_real(vr, v);
+            held[i] = self.model.get_real(vr).unwrap_or(f64::NAN);
         }
+    }
+
+    /// Whether any input moves along derivatives in a step.
+    fn inputs_move(&self) -> bool {
+        self.rates[..Self::N_U]
+            .iter()
+            .any(|r| r[0] != 0.0 || r[1] != 0.0)
     }
 
     // ---------------------------------------------------------------- Model Exchange
@@ -879,7 +933,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         self.switches.clear();
         let before = self.model.mode();
         let saved = (self.model.clone(), self.y);
-        let changed = match self.settle(&fired[..nz]) {
+        let changed = match self.settle(&self.inputs(), &fired[..nz]) {
             Ok(c) => c,
             Err(e) => {
                 (self.model, self.y) = saved;

@@ -29,6 +29,15 @@ pub fn signed_root(dp_pa: f64, p_tr_pa: f64) -> f64 {
     dp_pa / (dp_pa * dp_pa + p_tr_pa * p_tr_pa).sqrt().sqrt()
 }
 
+/// `dS/d(dp)` of [`signed_root`], Pa^(-1/2): `(dp^2/2 + p_tr^2) / (dp^2 + p_tr^2)^(5/4)`,
+/// `1/sqrt(p_tr)` at zero and about `1 / (2 sqrt(|dp|))` far from it.
+#[inline]
+pub fn signed_root_slope(dp_pa: f64, p_tr_pa: f64) -> f64 {
+    let r = dp_pa * dp_pa + p_tr_pa * p_tr_pa;
+    let q = r.sqrt().sqrt(); // r^(1/4)
+    (0.5 * dp_pa * dp_pa + p_tr_pa * p_tr_pa) / (r * q)
+}
+
 /// Inverse of [`signed_root`]: the pressure drop in Pa whose regularised root is `s` (Pa^(1/2)).
 ///
 /// From `s^4 (dp^2 + p_tr^2) = dp^4`: `dp^2 = (s^4 + sqrt(s^8 + 4 s^4 p_tr^2)) / 2`.
@@ -86,6 +95,17 @@ mod tests {
             );
             assert_eq!(signed_root(-dp, 1e3), -signed_root(dp, 1e3));
         }
+    }
+
+    #[test]
+    fn signed_root_slope_is_the_derivative() {
+        for dp in [-1.4e7f64, -3e5, -2e3, -10.0, 0.0, 1.0, 999.0, 2.5e4, 7e5] {
+            let e = 1e-5 * dp.abs().max(1e3);
+            let fd = (signed_root(dp + e, 1e3) - signed_root(dp - e, 1e3)) / (2.0 * e);
+            let slope = signed_root_slope(dp, 1e3);
+            assert!((fd - slope).abs() <= 1e-7 * slope, "{dp}: {fd} {slope}");
+        }
+        assert!((signed_root_slope(0.0, 1e3) - 1e3f64.powf(-0.5)).abs() < 1e-15);
     }
 
     #[test]

@@ -54,7 +54,7 @@ mod types;
 mod warm;
 
 pub use integrator::Integrator;
-pub use radau5::Radau5;
+pub use radau5::{Checkpoint, Radau5};
 pub use rk4::Rk4;
 pub use system::{EventAction, MAX_EVENTS, MAX_KEY, MAX_QUAD, OdeSystem};
 pub use types::{Settings, SolverError, Stats, StepReport};

@@ -253,3 +253,45 @@ fn solvers_are_clone_and_send() {
     check::<Radau5<5>>();
     check::<Rk4<5>>();
 }
+
+#[test]
+fn rollback_to_a_checkpoint_continues_bit_identically() {
+    let settings = Settings::default();
+    let mut a = Radau5::<2>::new(settings);
+    let mut y = [2.0, 0.0];
+    let mut q = [0.0; MAX_QUAD];
+    let mut sys = VanDerPol { eps: 1e-6 };
+    let mut t = 0.0;
+    for _ in 0..37 {
+        a.integrate(&mut sys, t, &mut y, &mut q, t + 0.013).unwrap();
+        t += 0.013;
+    }
+    let mut b = a.clone();
+    let cp = a.checkpoint();
+    let (y0, q0) = (y, q);
+    // calls that are then undone: the Jacobian and the LU change on the way
+    for k in 0..5 {
+        let t0 = t + f64::from(k) * 0.011;
+        a.integrate(&mut sys, t0, &mut y, &mut q, t0 + 0.011)
+            .unwrap();
+    }
+    let mut moved = Vec::new();
+    a.save_warm(&mut moved);
+    a.rollback(&cp);
+    let (mut words_a, mut words_b) = (Vec::new(), Vec::new());
+    a.save_warm(&mut words_a);
+    b.save_warm(&mut words_b);
+    assert_eq!(words_a, words_b);
+    assert_ne!(moved, words_a, "the undone calls changed the warm state");
+    assert_eq!(a.stats(), b.stats());
+    let (mut ya, mut yb, mut qa, mut qb) = (y0, y0, q0, q0);
+    let mut tt = t;
+    for _ in 0..50 {
+        a.integrate(&mut sys, tt, &mut ya, &mut qa, tt + 0.017)
+            .unwrap();
+        b.integrate(&mut sys, tt, &mut yb, &mut qb, tt + 0.017)
+            .unwrap();
+        tt += 0.017;
+        assert_eq!(ya.map(f64::to_bits), yb.map(f64::to_bits), "at t = {tt}");
+    }
+}

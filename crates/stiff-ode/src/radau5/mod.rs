@@ -56,6 +56,17 @@ pub struct Radau5<const N: usize> {
     fac: Factors<N>,
 }
 
+/// What [`Radau5::rollback`] needs to put a solver back where
+/// [`Radau5::checkpoint`] found it: the warm state and the counters, not the
+/// LU factors (a deterministic function of the Jacobian and `h_lu`) nor the
+/// constants and settings (which no call changes). Half the size of the
+/// solver, for a caller that copies it before every call it may undo.
+#[derive(Clone, Copy, Debug)]
+pub struct Checkpoint<const N: usize> {
+    warm: Warm<N>,
+    stats: Stats,
+}
+
 /// What holds for a whole `integrate` call.
 struct CallCtx<const N: usize> {
     /// The system's nominal sizes ([`OdeSystem::scale`]).
@@ -180,6 +191,26 @@ impl<const N: usize> Radau5<N> {
             warm: Warm::new(),
             fac: Factors::new(),
         }
+    }
+
+    /// The solver's state between calls, for [`rollback`](Self::rollback).
+    pub fn checkpoint(&self) -> Checkpoint<N> {
+        Checkpoint {
+            warm: self.warm,
+            stats: self.stats,
+        }
+    }
+
+    /// Puts the solver back to `cp`: later calls give bit-identical results
+    /// to calls made right after the checkpoint. The LU factors are
+    /// recomputed only if the Jacobian or `h_lu` differ from the current ones.
+    pub fn rollback(&mut self, cp: &Checkpoint<N>) {
+        let same_lu = self.warm.h_lu == cp.warm.h_lu && self.warm.jac == cp.warm.jac;
+        self.warm = cp.warm;
+        if self.warm.h_lu > 0.0 && !same_lu && !self.decompose(self.warm.h_lu) {
+            self.warm.h_lu = 0.0;
+        }
+        self.stats = cp.stats;
     }
 
     /// Step size that will be tried first at the next call (`0` = automatic).
