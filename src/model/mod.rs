@@ -5,6 +5,7 @@ pub mod contact;
 pub mod equations;
 pub mod fluid;
 pub mod geometry;
+pub mod jacobian;
 pub mod roots;
 pub mod scenario;
 pub mod steady;

@@ -11,6 +11,7 @@ use stiff_ode::Stats;
 use super::contact::{Contact, ContactEvent, active_events, event_value, mode_at_rest};
 use super::equations::{CHAMBERS, InputValues, Mode, N_STATES, V, X, evaluate, stored_volume};
 use super::geometry::{Geometry, ParamError};
+use super::jacobian::{N_INPUTS, partials};
 use super::steady::{Branch, steady_state};
 use super::variables::{Outputs, Parameters, Variables, vr};
 
@@ -279,6 +280,7 @@ impl HybridModel<N_STATES> for ValveModel {
     const DESCRIPTION: &'static hybrid_model::Description = &description::DESCRIPTION;
     const INPUTS: &'static [u32] = &[vr::p_u, vr::p_d, vr::h_c];
     const N_QUAD: usize = N_QUAD;
+    const OUTPUT_INTEGRANDS: &'static [(u32, usize)] = &[(vr::q_u, Q_IN), (vr::q_d, Q_OUT)];
     type Mode = Mode;
 
     fn new() -> Self {
@@ -393,6 +395,29 @@ impl HybridModel<N_STATES> for ValveModel {
             dq[Q_OUT] = e.q_d;
             dq[Q_WORK] = e.work_rate;
         }
+    }
+
+    /// The analytic partial derivatives of Eq. 1-14 ([`partials`]).
+    fn jacobian(&self, at: &At<'_, N_STATES>, jac: &mut hybrid_model::Jacobian<N_STATES>) -> bool {
+        let Some(g) = &self.geo else {
+            return false;
+        };
+        let d = partials(
+            g,
+            &self.vars.params.model,
+            &Self::inputs_of(at.u),
+            at.y,
+            &self.mode,
+        );
+        jac.dy_dy = d.dydt_y;
+        for i in 0..N_STATES {
+            jac.dy_du[i][..N_INPUTS].copy_from_slice(&d.dydt_u[i]);
+        }
+        for k in [Q_IN, Q_OUT, Q_WORK] {
+            jac.dq_dy[k] = d.quad_y[k];
+            jac.dq_du[k][..N_INPUTS].copy_from_slice(&d.quad_u[k]);
+        }
+        true
     }
 
     /// Slots 0-2: the contact events of the current mode (stops, reversal, break-away);

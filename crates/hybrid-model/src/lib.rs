@@ -19,6 +19,8 @@ pub mod model;
 pub mod simulation;
 pub mod variables;
 
-pub use model::{At, Description, HybridModel, MAX_INPUTS, ModelResult, SolverChoice, StateVar};
+pub use model::{
+    At, Description, HybridModel, Jacobian, MAX_INPUTS, ModelResult, SolverChoice, StateVar,
+};
 pub use simulation::{EventUpdate, MAX_LOGGED_SWITCHES, Simulation, StepError, Switch, Switches};
 pub use variables::{Causality, VarInfo, VarType, Variability};

@@ -42,6 +42,33 @@ pub struct At<'a, const N: usize> {
     pub quad: &'a [f64],
 }
 
+/// Partial derivatives of [`HybridModel::derivatives`] at one point in the current mode, in
+/// the units of each derivative per unit of the state or input: rows are the state
+/// derivatives and the quadrature integrands, columns the states and the continuous inputs
+/// (in the order of [`HybridModel::INPUTS`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Jacobian<const N: usize> {
+    /// `dy_dy[i][j] = d (dy_i/dt) / d y_j`.
+    pub dy_dy: [[f64; N]; N],
+    /// `dy_du[i][k] = d (dy_i/dt) / d u_k`.
+    pub dy_du: [[f64; MAX_INPUTS]; N],
+    /// `dq_dy[k][j] = d dq_k / d y_j` (quadrature integrand `k`).
+    pub dq_dy: [[f64; N]; MAX_QUAD],
+    /// `dq_du[k][l] = d dq_k / d u_l`.
+    pub dq_du: [[f64; MAX_INPUTS]; MAX_QUAD],
+}
+
+impl<const N: usize> Default for Jacobian<N> {
+    fn default() -> Self {
+        Jacobian {
+            dy_dy: [[0.0; N]; N],
+            dy_du: [[0.0; MAX_INPUTS]; N],
+            dq_dy: [[0.0; N]; MAX_QUAD],
+            dq_du: [[0.0; MAX_INPUTS]; MAX_QUAD],
+        }
+    }
+}
+
 /// The integrator that Co-Simulation uses for a model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SolverChoice {
@@ -85,6 +112,9 @@ pub trait HybridModel<const N: usize>:
     /// Number of quadratures (`<= MAX_QUAD`), exposed to Model Exchange as the continuous
     /// states after the `N` others.
     const N_QUAD: usize = 0;
+    /// Outputs that are a quadrature integrand, as `(value reference, integrand index)`: their
+    /// directional derivatives come from [`jacobian`](Self::jacobian) as well.
+    const OUTPUT_INTEGRANDS: &'static [(u32, usize)] = &[];
 
     /// The discrete mode, for the event log and for telling whether two instants are in the
     /// same mode.
@@ -151,6 +181,15 @@ pub trait HybridModel<const N: usize>:
     /// Time derivatives of the states (`dy`) and the quadrature integrands (`dq`, `N_QUAD`
     /// long) at `at`, in the current mode.
     fn derivatives(&self, at: &At<'_, N>, dy: &mut [f64; N], dq: &mut [f64]);
+
+    /// Analytic partial derivatives of [`derivatives`](Self::derivatives) at `at` in the
+    /// current mode, written into `jac` (which starts at zero). Returns `false` (the default)
+    /// to leave them to finite differences. Co-Simulation's Radau uses them as its Jacobian,
+    /// and `fmi2GetDirectionalDerivative` for state derivatives and
+    /// [`OUTPUT_INTEGRANDS`](Self::OUTPUT_INTEGRANDS) by states and inputs.
+    fn jacobian(&self, _at: &At<'_, N>, _jac: &mut Jacobian<N>) -> bool {
+        false
+    }
 
     /// Whether the derivatives depend on time other than through the inputs and states.
     fn explicit_time(&self) -> bool {

@@ -10,7 +10,7 @@ use stiff_ode::{
 };
 
 use crate::bounds::{check_in_range, within_bounds};
-use crate::model::{At, HybridModel, MAX_INPUTS, ModelResult, SolverChoice};
+use crate::model::{At, HybridModel, Jacobian, MAX_INPUTS, ModelResult, SolverChoice};
 use crate::variables::{Causality, VarInfo, VarType};
 
 /// Mode switches recorded in one step (the first this many are kept for the log).
@@ -351,6 +351,29 @@ impl<M: HybridModel<N>, const N: usize> OdeSystem<N> for Ode<'_, M, N> {
 
     fn scale(&self) -> [f64; N] {
         self.model.nominals()
+    }
+
+    fn jacobian_with_quadrature(
+        &mut self,
+        t: f64,
+        y: &[f64; N],
+        jac: &mut [[f64; N]; N],
+        gjac: &mut [[f64; N]; MAX_QUAD],
+    ) -> (bool, bool) {
+        let u = self.u(t);
+        let at = At {
+            t,
+            u: &u[..Self::N_U],
+            y,
+            quad: &[],
+        };
+        let mut j = Jacobian::default();
+        if !self.model.jacobian(&at, &mut j) {
+            return (false, false);
+        }
+        *jac = j.dy_dy;
+        *gjac = j.dq_dy;
+        (true, M::N_QUAD > 0)
     }
 
     fn n_events(&self) -> usize {
@@ -1148,8 +1171,10 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
     }
 
     /// Directional derivative of the Real `unknowns` (outputs, state derivatives, states)
-    /// with respect to the Real `knowns` (states, inputs) along `seed`, by a central
-    /// difference at the current point in the current mode.
+    /// with respect to the Real `knowns` (states, inputs) along `seed` at the current point
+    /// in the current mode: from the model's analytic [`HybridModel::jacobian`] where it gives
+    /// one and every unknown is a state, a state derivative or one of
+    /// [`HybridModel::OUTPUT_INTEGRANDS`]; else by a central difference.
     pub fn directional_derivative(
         &mut self,
         unknowns: &[u32],
@@ -1161,6 +1186,9 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
             return self
                 .provisional()?
                 .directional_derivative(unknowns, knowns, seed, out);
+        }
+        if self.analytic_directional(unknowns, knowns, seed, out) {
+            return Ok(());
         }
         let mut scale: f64 = 0.0;
         for (&k, &s) in knowns.iter().zip(seed) {
@@ -1207,6 +1235,73 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
             }
         }
         Ok(())
+    }
+
+    /// [`directional_derivative`](Self::directional_derivative) from the model's analytic
+    /// Jacobian; `false` (and `out` unspecified) where it does not cover the request.
+    fn analytic_directional(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> bool {
+        /// A known: a continuous state (or quadrature) or a continuous input, by index.
+        #[derive(Clone, Copy)]
+        enum Known {
+            State(usize),
+            Input(usize),
+        }
+        let classify = |k: u32| {
+            Self::state_index(k)
+                .map(Known::State)
+                .or_else(|| M::INPUTS.iter().position(|&v| v == k).map(Known::Input))
+        };
+        if knowns.len() != seed.len() || knowns.iter().any(|&k| classify(k).is_none()) {
+            return false;
+        }
+        let u = self.inputs();
+        let mut jac = Jacobian::default();
+        if !self.model.jacobian(&self.point(&u), &mut jac) {
+            return false;
+        }
+        for (o, &unknown) in out.iter_mut().zip(unknowns) {
+            // The row of the unknown: d/dy over the N states (quadratures: 0) and d/du.
+            let (dy, du): (&[f64; N], &[f64; MAX_INPUTS]) =
+                if let Some(i) = Self::derivative_index(unknown) {
+                    if i < N {
+                        (&jac.dy_dy[i], &jac.dy_du[i])
+                    } else {
+                        (&jac.dq_dy[i - N], &jac.dq_du[i - N])
+                    }
+                } else if let Some(&(_, k)) = M::OUTPUT_INTEGRANDS
+                    .iter()
+                    .find(|(vr, k)| *vr == unknown && *k < M::N_QUAD)
+                {
+                    (&jac.dq_dy[k], &jac.dq_du[k])
+                } else if let Some(i) = Self::state_index(unknown) {
+                    // a state by states: the seed of that state
+                    *o = knowns
+                        .iter()
+                        .zip(seed)
+                        .filter(|(k, _)| Self::state_index(**k) == Some(i))
+                        .map(|(_, s)| s)
+                        .sum();
+                    continue;
+                } else {
+                    return false;
+                };
+            let mut sum = 0.0;
+            for (&k, &s) in knowns.iter().zip(seed) {
+                sum += s * match classify(k) {
+                    Some(Known::State(j)) if j < N => dy[j],
+                    Some(Known::Input(l)) => du[l],
+                    _ => 0.0,
+                };
+            }
+            *o = sum;
+        }
+        out.iter().all(|x| x.is_finite())
     }
 
     // ---------------------------------------------------------------- state bytes

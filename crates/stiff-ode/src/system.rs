@@ -43,6 +43,22 @@ pub trait OdeSystem<const N: usize> {
         false
     }
 
+    /// Optional analytic Jacobian of the rhs (`jac[i][j] = d f_i / d y_j`)
+    /// and of the quadrature integrands (`gjac[k][j] = d g_k / d y_j`, rows
+    /// `k < n_quadratures()`) at `(t, y)`. Returns whether it wrote `jac`
+    /// and whether it wrote `gjac`; what it did not write the solver takes
+    /// from differences. The default gives [`jacobian`](OdeSystem::jacobian)
+    /// and no `gjac`.
+    fn jacobian_with_quadrature(
+        &mut self,
+        t: f64,
+        y: &[f64; N],
+        jac: &mut [[f64; N]; N],
+        _gjac: &mut [[f64; N]; MAX_QUAD],
+    ) -> (bool, bool) {
+        (self.jacobian(t, y, jac), false)
+    }
+
     /// Number of active event functions (`<= MAX_EVENTS`); may change after
     /// [`handle_event`](OdeSystem::handle_event).
     fn n_events(&self) -> usize {

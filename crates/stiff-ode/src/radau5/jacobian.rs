@@ -1,6 +1,7 @@
 //! The Jacobian `df/dy` (analytic, or forward differences scaled with the
 //! system's nominal sizes) and, along with it, `d g / d y` of the
-//! quadrature integrands.
+//! quadrature integrands (analytic where the system gives it, else
+//! differenced).
 
 use super::{CallCtx, Point, Radau5};
 use crate::checks::all_finite;
@@ -26,9 +27,16 @@ impl<const N: usize> Radau5<N> {
         let (nq, scale, need_g) = (ctx.nq, &ctx.scale, ctx.qc.on);
         self.stats.jac_evals += 1;
         let mut jac = [[0.0; N]; N];
+        let mut gjac_analytic = [[0.0; N]; MAX_QUAD];
         self.warm.gjac_valid = false;
-        let analytic = sys.jacobian(t, y, &mut jac);
-        let want_g = g0.is_some() && nq > 0;
+        let (analytic, analytic_g) =
+            sys.jacobian_with_quadrature(t, y, &mut jac, &mut gjac_analytic);
+        let analytic_g = analytic_g && nq > 0;
+        if analytic_g && gjac_analytic[..nq].iter().all(|r| all_finite(r)) {
+            self.warm.gjac = gjac_analytic;
+            self.warm.gjac_valid = true;
+        }
+        let want_g = g0.is_some() && nq > 0 && !analytic_g;
         if !analytic || (want_g && need_g) {
             let sq = f64::EPSILON.sqrt();
             let mut yp = *y;
