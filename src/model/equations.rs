@@ -90,6 +90,31 @@ pub fn evaluate(
     y: &[f64; N_STATES],
     mode: &Mode,
 ) -> Evaluation {
+    evaluate_inlined(g, sw, u, y, mode)
+}
+
+/// The state derivatives and the quadrature integrands `[q_u, q_d, work_rate]` of
+/// [`evaluate`], bit for bit: the same code inlined, so that what the integrator does not need
+/// is not stored (the integrator calls this several times per step).
+pub fn rates(
+    g: &Geometry,
+    sw: &ModelSwitches,
+    u: &InputValues,
+    y: &[f64; N_STATES],
+    mode: &Mode,
+) -> ([f64; N_STATES], [f64; 3]) {
+    let e = evaluate_inlined(g, sw, u, y, mode);
+    (e.dydt, [e.q_u, e.q_d, e.work_rate])
+}
+
+#[inline(always)]
+fn evaluate_inlined(
+    g: &Geometry,
+    sw: &ModelSwitches,
+    u: &InputValues,
+    y: &[f64; N_STATES],
+    mode: &Mode,
+) -> Evaluation {
     let x = y[X];
     let v = y[V];
     let mut p = [y[PM], y[PC], y[PP]];

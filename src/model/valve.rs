@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 use stiff_ode::Stats;
 
 use super::contact::{Contact, ContactEvent, active_events, event_value, mode_at_rest};
-use super::equations::{CHAMBERS, InputValues, Mode, N_STATES, V, X, evaluate, stored_volume};
+use super::equations::{
+    CHAMBERS, InputValues, Mode, N_STATES, V, X, evaluate, rates, stored_volume,
+};
 use super::geometry::{Geometry, ParamError};
 use super::jacobian::{N_INPUTS, partials};
 use super::steady::{Branch, steady_state};
@@ -255,6 +257,16 @@ impl ValveModel {
 }
 
 fn check_inputs(u: &InputValues, g: &Geometry) -> Result<(), String> {
+    // The common case first, without building the messages (once per step).
+    if u.p_u >= 0.0
+        && u.p_d >= 0.0
+        && u.h_c >= 0.0
+        && u.p_u.is_finite()
+        && u.p_d.is_finite()
+        && u.h_c <= g.h_c_limit()
+    {
+        return Ok(());
+    }
     for (name, v) in [("p_u", u.p_u), ("p_d", u.p_d), ("h_c", u.h_c)] {
         if !v.is_finite() {
             return Err(format!("{name} = {v} is not finite"));
@@ -382,18 +394,18 @@ impl HybridModel<N_STATES> for ValveModel {
             dq.fill(f64::NAN);
             return;
         };
-        let e = evaluate(
+        let (dydt, integrands) = rates(
             g,
             &self.vars.params.model,
             &Self::inputs_of(at.u),
             at.y,
             &self.mode,
         );
-        *dy = e.dydt;
+        *dy = dydt;
         if dq.len() == N_QUAD {
-            dq[Q_IN] = e.q_u;
-            dq[Q_OUT] = e.q_d;
-            dq[Q_WORK] = e.work_rate;
+            dq[Q_IN] = integrands[0];
+            dq[Q_OUT] = integrands[1];
+            dq[Q_WORK] = integrands[2];
         }
     }
 

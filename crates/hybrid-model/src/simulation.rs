@@ -153,13 +153,14 @@ impl<const N: usize> Solver<N> {
         }
     }
 
-    /// What a rollback of a step needs (Radau: its warm state and counters, not the whole
-    /// solver).
-    fn checkpoint(&self) -> SolverCheckpoint<N> {
-        match self {
-            Solver::Radau(r) => SolverCheckpoint::Radau(r.checkpoint()),
-            Solver::Rk4(r) => SolverCheckpoint::Rk4(r.clone()),
-            Solver::Quadrature => SolverCheckpoint::Quadrature,
+    /// Writes what a rollback of a step needs into `slot` (Radau: its warm state and
+    /// counters, not the whole solver), copying once into storage that is kept.
+    fn checkpoint_into(&self, slot: &mut SolverCheckpoint<N>) {
+        match (self, &mut *slot) {
+            (Solver::Radau(r), SolverCheckpoint::Radau(c)) => r.checkpoint_into(c),
+            (Solver::Radau(r), _) => *slot = SolverCheckpoint::Radau(r.checkpoint()),
+            (Solver::Rk4(r), _) => *slot = SolverCheckpoint::Rk4(r.clone()),
+            (Solver::Quadrature, _) => *slot = SolverCheckpoint::Quadrature,
         }
     }
 
@@ -283,6 +284,9 @@ pub struct Simulation<M: HybridModel<N>, const N: usize> {
     /// Model Exchange: time of the last accepted point (initialization, event, completed
     /// integrator step), s; time may not be set before it.
     t_accepted: f64,
+    /// The integrator's part of the rollback copy of the step in progress (kept here so that
+    /// each step copies into it once).
+    undo: SolverCheckpoint<N>,
     /// Declared `[min, max]` of each continuous input (unbounded where none is declared), in
     /// the input's unit: looked up once, not at every step.
     input_ranges: [(f64, f64); MAX_INPUTS],
@@ -507,6 +511,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
             cache: OutputCache::default(),
             z_accepted: [1.0; MAX_EVENTS],
             t_accepted: f64::MIN,
+            undo: SolverCheckpoint::Quadrature,
             input_ranges: std::array::from_fn(|i| {
                 M::INPUTS
                     .get(i)
@@ -748,13 +753,15 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         // a rollback needs). A step changes neither z_accepted nor the inputs' rates.
         let model = self.model.clone();
         let (t, y, quad, t_accepted) = (self.t, self.y, self.quad, self.t_accepted);
-        let solver = self.solver.as_ref().map(Solver::checkpoint);
+        if let Some(s) = &self.solver {
+            s.checkpoint_into(&mut self.undo);
+        }
         let result = self.step_inner(h_s);
         if result.is_err() {
             self.model = model;
             (self.t, self.y, self.quad, self.t_accepted) = (t, y, quad, t_accepted);
-            if let (Some(s), Some(cp)) = (self.solver.as_mut(), solver.as_ref()) {
-                s.rollback(cp);
+            if let Some(s) = self.solver.as_mut() {
+                s.rollback(&self.undo);
             }
             self.switches.clear();
             self.cache.valid = false;

@@ -201,6 +201,12 @@ impl<const N: usize> Radau5<N> {
         }
     }
 
+    /// [`checkpoint`](Self::checkpoint) into `cp` (one copy, into storage the caller keeps).
+    pub fn checkpoint_into(&self, cp: &mut Checkpoint<N>) {
+        cp.warm = self.warm;
+        cp.stats = self.stats;
+    }
+
     /// Puts the solver back to `cp`: later calls give bit-identical results
     /// to calls made right after the checkpoint. The LU factors are
     /// recomputed only if the Jacobian or `h_lu` differ from the current ones.
