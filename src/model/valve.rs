@@ -486,9 +486,14 @@ impl HybridModel<N_STATES> for ValveModel {
         y: &mut [f64; N_STATES],
         fired: &[bool],
     ) -> ModelResult<bool> {
-        let Some(g) = self.geo else {
+        let Some(geo) = self.geo.as_ref() else {
             return Err("the valve is not initialized".to_owned());
         };
+        if !self.mode.contact.is_resting() && !fired.iter().any(|&f| f) {
+            // nothing fired and nothing to settle: a moving spool stays as it is
+            return Ok(false);
+        }
+        let g = *geo;
         let u = Self::inputs_of(u);
         let before = *y;
         let fired_slot = |i: usize| fired.get(i).copied().unwrap_or(false);
