@@ -248,3 +248,116 @@ fn resting_and_cavitating_partials_have_the_structure_of_the_mode() {
     assert_eq!(jac[0][1], 1.0);
     assert!(jac[1][0] != 0.0 && jac[3][1] != 0.0 && jac[7][3] != 0.0);
 }
+
+/// Through the simulation that the FMU exports: the directional derivatives of the state
+/// derivatives and of `q_u`, `q_d` by every continuous state and input, against central
+/// differences of `fmi2GetDerivatives` / `fmi2GetReal` on copies, mid-transient (spool moving)
+/// and on the left stop. Tolerance as above, with the term size taken from the FD values.
+#[test]
+fn simulation_directional_derivatives_agree_with_central_differences() {
+    use hybrid_model::HybridModel;
+    use pc_flow_control_valve::ValveFmu;
+    use pc_flow_control_valve::model::scenario::{FIG6_P_HIGH, valve_at_2_mpa};
+    use pc_flow_control_valve::model::valve::ValveModel;
+    use pc_flow_control_valve::model::variables::vr;
+
+    let start = Variables::start_values();
+    let (mut moving, u0) = valve_at_2_mpa(start.params, start.inputs.h_c).unwrap();
+    moving
+        .set_inputs(Inputs {
+            p_u: FIG6_P_HIGH,
+            ..u0
+        })
+        .unwrap();
+    moving.advance(2e-4).unwrap();
+    let (mut resting, _) = valve_at_2_mpa(start.params, start.inputs.h_c).unwrap();
+    resting
+        .set_inputs(Inputs {
+            p_u: P_ATM + 2e5,
+            ..u0
+        })
+        .unwrap();
+    resting.advance(0.05).unwrap();
+    assert!(matches!(moving.mode().contact, Contact::Moving { .. }));
+    assert_eq!(resting.mode().contact, Contact::LeftStop);
+
+    let states = ValveModel::DESCRIPTION.states;
+    let mut unknowns: Vec<u32> = states.iter().map(|s| s.derivative).collect();
+    unknowns.extend([vr::q_u, vr::q_d]);
+    let mut knowns: Vec<u32> = states.iter().map(|s| s.state).collect();
+    knowns.extend(ValveModel::INPUTS);
+    let nc = states.len();
+    for valve in [&moving, &resting] {
+        let sim: ValveFmu = valve.simulation().clone();
+        let mut x0 = vec![0.0; nc];
+        sim.continuous_states(&mut x0);
+        let values = |s: &mut ValveFmu| -> Vec<f64> {
+            unknowns.iter().map(|&u| s.get_real(u).unwrap()).collect()
+        };
+        let base: Vec<f64> = (0..knowns.len())
+            .map(|j| {
+                if j < nc {
+                    x0[j]
+                } else {
+                    sim.model().get_real(knowns[j]).unwrap()
+                }
+            })
+            .collect();
+        // the size of each known: its value or its nominal size
+        let sizes: Vec<f64> = (0..knowns.len())
+            .map(|j| base[j].abs().max(if j < nc { 1.0 } else { 1e-6 }))
+            .collect();
+        let columns: Vec<Vec<f64>> = (0..knowns.len())
+            .map(|j| {
+                let mut seed = vec![0.0; knowns.len()];
+                seed[j] = 1.0;
+                let mut exact = vec![0.0; unknowns.len()];
+                sim.clone()
+                    .directional_derivative(&unknowns, &knowns, &seed, &mut exact)
+                    .unwrap();
+                exact
+            })
+            .collect();
+        let f0 = values(&mut sim.clone());
+        let terms: Vec<f64> = (0..unknowns.len())
+            .map(|i| {
+                f0[i].abs()
+                    + (0..knowns.len())
+                        .map(|j| columns[j][i].abs() * sizes[j])
+                        .sum::<f64>()
+            })
+            .collect();
+        for (j, &known) in knowns.iter().enumerate() {
+            let exact = &columns[j];
+            let (base, size) = (base[j], sizes[j]);
+            let shifted = |d: f64| -> Vec<f64> {
+                let mut s = sim.clone();
+                if j < nc {
+                    let mut x = x0.clone();
+                    x[j] += d;
+                    s.set_continuous_states(&x).unwrap();
+                } else {
+                    s.set_real(known, base + d).unwrap();
+                }
+                values(&mut s)
+            };
+            let central = |h: f64| -> Vec<f64> {
+                let (p, m) = (shifted(h), shifted(-h));
+                p.iter().zip(&m).map(|(a, b)| (a - b) / (2.0 * h)).collect()
+            };
+            let h = 1e-6 * size;
+            let (d1, d2) = (central(h), central(0.5 * h));
+            for i in 0..unknowns.len() {
+                let tol = (d1[i] - d2[i]).abs() + 100.0 * f64::EPSILON * terms[i] / (0.5 * h);
+                assert!(
+                    (exact[i] - d2[i]).abs() <= tol,
+                    "d {} / d {known} in {:?}: exact {} central {} (tolerance {tol})",
+                    unknowns[i],
+                    valve.mode(),
+                    exact[i],
+                    d2[i]
+                );
+            }
+        }
+    }
+}
