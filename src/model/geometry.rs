@@ -92,52 +92,44 @@ pub struct Geometry {
     pub p_tr: f64,
 }
 
-pub(super) fn positive(name: &'static str, value: f64) -> Result<f64, ParamError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(ParamError {
+impl ParamError {
+    /// `name = value` and what is wrong with it.
+    pub fn new(name: &'static str, value: f64, reason: impl Into<String>) -> Self {
+        ParamError {
             name,
             value,
-            reason: "must be positive and finite".into(),
-        })
+            reason: reason.into(),
+        }
     }
+}
+
+/// `Ok(value)` when `ok` holds, else the error `name = value <reason>`.
+fn require(name: &'static str, value: f64, ok: bool, reason: &str) -> Result<f64, ParamError> {
+    if ok {
+        Ok(value)
+    } else {
+        Err(ParamError::new(name, value, reason))
+    }
+}
+
+pub(super) fn positive(name: &'static str, value: f64) -> Result<f64, ParamError> {
+    let ok = value.is_finite() && value > 0.0;
+    require(name, value, ok, "must be positive and finite")
 }
 
 pub(super) fn non_negative(name: &'static str, value: f64) -> Result<f64, ParamError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ParamError {
-            name,
-            value,
-            reason: "must be zero or positive and finite".into(),
-        })
-    }
+    let ok = value.is_finite() && value >= 0.0;
+    require(name, value, ok, "must be zero or positive and finite")
 }
 
 fn unit_interval(name: &'static str, value: f64) -> Result<f64, ParamError> {
-    if value.is_finite() && value > 0.0 && value <= 1.0 {
-        Ok(value)
-    } else {
-        Err(ParamError {
-            name,
-            value,
-            reason: "must lie in (0, 1]".into(),
-        })
-    }
+    let ok = value.is_finite() && value > 0.0 && value <= 1.0;
+    require(name, value, ok, "must lie in (0, 1]")
 }
 
 fn acute_angle(name: &'static str, value: f64) -> Result<f64, ParamError> {
-    if value.is_finite() && value > 0.0 && value < 0.5 * PI {
-        Ok(value)
-    } else {
-        Err(ParamError {
-            name,
-            value,
-            reason: "must lie in (0, pi/2) rad".into(),
-        })
-    }
+    let ok = value.is_finite() && value > 0.0 && value < 0.5 * PI;
+    require(name, value, ok, "must lie in (0, pi/2) rad")
 }
 
 fn less_than(
@@ -146,15 +138,8 @@ fn less_than(
     other: &'static str,
     bound: f64,
 ) -> Result<(), ParamError> {
-    if value < bound {
-        Ok(())
-    } else {
-        Err(ParamError {
-            name,
-            value,
-            reason: format!("must be below {other} = {bound}"),
-        })
-    }
+    let reason = format!("must be below {other} = {bound}");
+    require(name, value, value < bound, &reason).map(|_| ())
 }
 
 fn disc(d: f64) -> f64 {

@@ -228,18 +228,6 @@ pub struct Outputs {
     pub contact: i32,
 }
 
-/// All variables of the FMU: the target of the generated value-reference accessors.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Variables {
-    /// Parameters (`causality="parameter"`).
-    pub params: Parameters,
-    /// Inputs (`causality="input"`).
-    pub inputs: Inputs,
-    /// Outputs (`causality="output"`).
-    pub outputs: Outputs,
-}
-
-// Value references (`vr::...`), `Variables::start_values()` and the get/set accessors, generated
-// by `build.rs` from `modelDescription.xml`.
-include!(concat!(env!("OUT_DIR"), "/variables_access.rs"));
+// `Variables` (parameters, inputs and outputs) with the value references and accessors that
+// `build.rs` generates from `modelDescription.xml`.
+hybrid_model::fmu_variables!();

@@ -44,89 +44,9 @@ impl VarType {
     }
 }
 
-/// FMI 2.0 `causality` attribute.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Causality {
-    /// `parameter`.
-    Parameter,
-    /// `calculatedParameter`.
-    CalculatedParameter,
-    /// `input`.
-    Input,
-    /// `output`.
-    Output,
-    /// `local` (the default).
-    Local,
-    /// `independent`.
-    Independent,
-}
-
-impl Causality {
-    /// The attribute value in the XML.
-    pub fn xml_name(self) -> &'static str {
-        match self {
-            Causality::Parameter => "parameter",
-            Causality::CalculatedParameter => "calculatedParameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-            Causality::Local => "local",
-            Causality::Independent => "independent",
-        }
-    }
-
-    /// Parses an attribute value.
-    pub fn from_xml_name(name: &str) -> Option<Self> {
-        Some(match name {
-            "parameter" => Causality::Parameter,
-            "calculatedParameter" => Causality::CalculatedParameter,
-            "input" => Causality::Input,
-            "output" => Causality::Output,
-            "local" => Causality::Local,
-            "independent" => Causality::Independent,
-            _ => return None,
-        })
-    }
-}
-
-/// FMI 2.0 `variability` attribute.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Variability {
-    /// `constant`.
-    Constant,
-    /// `fixed`.
-    Fixed,
-    /// `tunable`.
-    Tunable,
-    /// `discrete`.
-    Discrete,
-    /// `continuous` (the default).
-    Continuous,
-}
-
-impl Variability {
-    /// The attribute value in the XML.
-    pub fn xml_name(self) -> &'static str {
-        match self {
-            Variability::Constant => "constant",
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        }
-    }
-
-    /// Parses an attribute value.
-    pub fn from_xml_name(name: &str) -> Option<Self> {
-        Some(match name {
-            "constant" => Variability::Constant,
-            "fixed" => Variability::Fixed,
-            "tunable" => Variability::Tunable,
-            "discrete" => Variability::Discrete,
-            "continuous" => Variability::Continuous,
-            _ => return None,
-        })
-    }
-}
+// The causality and variability attributes are the runtime's own enums, so that the generated
+// tables and the checks of the FMI layer speak the same words.
+pub use hybrid_model::{Causality, Variability};
 
 /// FMI 2.0 `initial` attribute. Inputs and the independent variable have none.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]

@@ -15,17 +15,7 @@ const fn real(
     causality: Causality,
     variability: Variability,
 ) -> VarInfo {
-    VarInfo {
-        name,
-        vr,
-        ty: VarType::Real,
-        causality,
-        variability,
-        min: f64::NEG_INFINITY,
-        max: f64::INFINITY,
-        nominal: 1.0,
-        unit: "",
-    }
+    VarInfo::new(name, vr, VarType::Real, causality, variability)
 }
 
 static VARIABLES: [VarInfo; 3] = [

@@ -36,39 +36,6 @@ use crate::machine::MachineState;
 use crate::model::FmuType;
 use crate::variables::{Causality, VarInfo, VarType, Variability};
 
-/// FMI name of a base type.
-pub(crate) const fn type_name(ty: VarType) -> &'static str {
-    match ty {
-        VarType::Real => "Real",
-        VarType::Integer => "Integer",
-        VarType::Boolean => "Boolean",
-        VarType::String => "String",
-    }
-}
-
-/// FMI name of a causality.
-pub(crate) const fn causality_name(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-/// FMI name of a variability.
-pub(crate) const fn variability_name(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
 const fn type_code(ty: VarType) -> u8 {
     match ty {
         VarType::Real => 0,
@@ -123,18 +90,18 @@ impl VarIndex {
         .into_iter()
         .filter(|&t| t != ty)
         .filter_map(|t| self.position(t, vr))
-        .map(|v| format!("the {} variable {}", type_name(v.ty), v.name))
+        .map(|v| format!("the {} variable {}", v.ty.xml_name(), v.name))
         .collect();
         if others.is_empty() {
             Err(format!(
                 "unknown value reference {vr} (no {} variable has it)",
-                type_name(ty)
+                ty.xml_name()
             ))
         } else {
             Err(format!(
                 "value reference {vr} is {}, not a {}",
                 others.join(" and "),
-                type_name(ty)
+                ty.xml_name()
             ))
         }
     }
@@ -166,8 +133,8 @@ pub(crate) fn validate_table(vars: &[VarInfo]) -> Result<(), String> {
         {
             return Err(format!(
                 "{what} is a {} of variability {}, which must be fixed or tunable",
-                causality_name(v.causality),
-                variability_name(v.variability)
+                v.causality.xml_name(),
+                v.variability.xml_name()
             ));
         }
     }
@@ -182,8 +149,8 @@ pub(crate) fn describe(v: &VarInfo) -> String {
         format!(
             "{} ({} {})",
             v.name,
-            variability_name(v.variability),
-            causality_name(v.causality)
+            v.variability.xml_name(),
+            v.causality.xml_name()
         )
     }
 }
@@ -301,49 +268,29 @@ fn check_range(v: &VarInfo, value: f64, shown: &str) -> Result<(), String> {
 mod tests {
     use super::*;
 
-    const fn var(
-        name: &'static str,
-        vr: u32,
-        ty: VarType,
-        c: Causality,
-        v: Variability,
-    ) -> VarInfo {
-        VarInfo {
-            name,
-            vr,
-            ty,
-            causality: c,
-            variability: v,
-            min: f64::NEG_INFINITY,
-            max: f64::INFINITY,
-            nominal: 1.0,
-            unit: "",
-        }
-    }
-
     static UNSORTED: [VarInfo; 4] = [
-        var(
+        VarInfo::new(
             "b",
             7,
             VarType::Real,
             Causality::Output,
             Variability::Continuous,
         ),
-        var(
+        VarInfo::new(
             "a",
             2,
             VarType::Real,
             Causality::Input,
             Variability::Continuous,
         ),
-        var(
+        VarInfo::new(
             "n",
             2,
             VarType::Integer,
             Causality::Parameter,
             Variability::Fixed,
         ),
-        var(
+        VarInfo::new(
             "alias_b",
             7,
             VarType::Real,
@@ -374,28 +321,28 @@ mod tests {
     #[test]
     fn set_rules() {
         use MachineState::*;
-        let fixed = var(
+        let fixed = VarInfo::new(
             "p",
             0,
             VarType::Real,
             Causality::Parameter,
             Variability::Fixed,
         );
-        let tunable = var(
+        let tunable = VarInfo::new(
             "k",
             0,
             VarType::Real,
             Causality::Parameter,
             Variability::Tunable,
         );
-        let input = var(
+        let input = VarInfo::new(
             "u",
             0,
             VarType::Real,
             Causality::Input,
             Variability::Continuous,
         );
-        let output = var(
+        let output = VarInfo::new(
             "y",
             0,
             VarType::Real,
@@ -437,7 +384,7 @@ mod tests {
 
     #[test]
     fn value_checks() {
-        let mut v = var(
+        let mut v = VarInfo::new(
             "x",
             0,
             VarType::Real,
@@ -460,7 +407,7 @@ mod tests {
 
     #[test]
     fn values_a_few_ulps_outside_a_bound_are_the_bound() {
-        let mut v = var(
+        let mut v = VarInfo::new(
             "p_u",
             0,
             VarType::Real,
@@ -494,7 +441,7 @@ mod tests {
 
     #[test]
     fn table_validation() {
-        let mut v = var(
+        let mut v = VarInfo::new(
             "x",
             0,
             VarType::Real,

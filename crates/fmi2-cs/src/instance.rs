@@ -1180,7 +1180,7 @@ impl<M: Fmi2Model> Instance<M> {
                 format!(
                     "{} is not a Real {}",
                     checks::describe(v),
-                    checks::causality_name(causality)
+                    causality.xml_name()
                 ),
             );
         }

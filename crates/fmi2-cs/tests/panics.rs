@@ -15,29 +15,15 @@ const U: u32 = 0;
 const BOOM: u32 = 1;
 const N: u32 = 0;
 
-const fn var(name: &'static str, vr: u32, ty: VarType, c: Causality, v: Variability) -> VarInfo {
-    VarInfo {
-        name,
-        vr,
-        ty,
-        causality: c,
-        variability: v,
-        min: f64::NEG_INFINITY,
-        max: f64::INFINITY,
-        nominal: 1.0,
-        unit: "",
-    }
-}
-
 static VARS: [VarInfo; 3] = [
-    var(
+    VarInfo::new(
         "u",
         U,
         VarType::Real,
         Causality::Input,
         Variability::Continuous,
     ),
-    var(
+    VarInfo::new(
         "boom",
         BOOM,
         VarType::Real,
@@ -45,7 +31,7 @@ static VARS: [VarInfo; 3] = [
         Variability::Continuous,
     ),
     // Declared, but `get_integer` is not implemented: the default refuses.
-    var(
+    VarInfo::new(
         "n",
         N,
         VarType::Integer,

@@ -237,3 +237,30 @@ macro_rules! delegate_variables {
         }
     };
 }
+
+/// The `Variables` struct of an FMU crate (its `Parameters`, `Inputs` and `Outputs` structs,
+/// which the crate defines, side by side) and the code `fmi2-build` generates for it from
+/// `modelDescription.xml` (value references `vr::...`, `Variables::start_values()` and the
+/// get/set accessors). Invoke it once at module level, e.g. `hybrid_model::fmu_variables!();`;
+/// the crate depends on `serde`, and a state payload with unknown fields is refused.
+#[macro_export]
+macro_rules! fmu_variables {
+    () => {
+        /// All variables of the FMU: the target of the generated value-reference accessors.
+        #[derive(
+            Debug, Clone, Copy, Default, PartialEq, ::serde::Serialize, ::serde::Deserialize,
+        )]
+        #[serde(deny_unknown_fields)]
+        pub struct Variables {
+            /// Parameters and calculated parameters (`causality="parameter"` and
+            /// `"calculatedParameter"`).
+            pub params: Parameters,
+            /// Inputs (`causality="input"`).
+            pub inputs: Inputs,
+            /// Outputs (`causality="output"`).
+            pub outputs: Outputs,
+        }
+
+        include!(concat!(env!("OUT_DIR"), "/variables_access.rs"));
+    };
+}

@@ -15,8 +15,20 @@ pub enum VarType {
     String,
 }
 
+impl VarType {
+    /// The element name in the XML (`Real`, `Integer`, ...).
+    pub const fn xml_name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
+
 /// FMI 2.0 `causality` attribute.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Causality {
     /// `parameter`.
     Parameter,
@@ -26,14 +38,42 @@ pub enum Causality {
     Input,
     /// `output`.
     Output,
-    /// `local`.
+    /// `local` (the default).
     Local,
     /// `independent`.
     Independent,
 }
 
+impl Causality {
+    /// The attribute value in the XML.
+    pub const fn xml_name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+            Causality::Independent => "independent",
+        }
+    }
+
+    /// Parses an attribute value.
+    pub fn from_xml_name(name: &str) -> Option<Self> {
+        [
+            Causality::Parameter,
+            Causality::CalculatedParameter,
+            Causality::Input,
+            Causality::Output,
+            Causality::Local,
+            Causality::Independent,
+        ]
+        .into_iter()
+        .find(|c| c.xml_name() == name)
+    }
+}
+
 /// FMI 2.0 `variability` attribute.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Variability {
     /// `constant`.
     Constant,
@@ -43,8 +83,34 @@ pub enum Variability {
     Tunable,
     /// `discrete`.
     Discrete,
-    /// `continuous`.
+    /// `continuous` (the default).
     Continuous,
+}
+
+impl Variability {
+    /// The attribute value in the XML.
+    pub const fn xml_name(self) -> &'static str {
+        match self {
+            Variability::Constant => "constant",
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+
+    /// Parses an attribute value.
+    pub fn from_xml_name(name: &str) -> Option<Self> {
+        [
+            Variability::Constant,
+            Variability::Fixed,
+            Variability::Tunable,
+            Variability::Discrete,
+            Variability::Continuous,
+        ]
+        .into_iter()
+        .find(|v| v.xml_name() == name)
+    }
 }
 
 /// One scalar variable of the model description.
@@ -68,6 +134,30 @@ pub struct VarInfo {
     pub nominal: f64,
     /// Unit name (Real), empty when absent.
     pub unit: &'static str,
+}
+
+impl VarInfo {
+    /// A variable with no `min`, `max`, `nominal` or unit declared (the defaults the XML
+    /// implies).
+    pub const fn new(
+        name: &'static str,
+        vr: u32,
+        ty: VarType,
+        causality: Causality,
+        variability: Variability,
+    ) -> Self {
+        VarInfo {
+            name,
+            vr,
+            ty,
+            causality,
+            variability,
+            min: f64::NEG_INFINITY,
+            max: f64::INFINITY,
+            nominal: 1.0,
+            unit: "",
+        }
+    }
 }
 
 /// A continuous state as Model Exchange sees it: the variable that holds it and the variable

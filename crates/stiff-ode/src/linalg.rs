@@ -88,6 +88,36 @@ impl C64 {
     }
 }
 
+/// The entries an LU factorisation works on: `f64` and [`C64`].
+pub trait Entry: Copy + std::ops::Mul<Output = Self> + std::ops::Sub<Output = Self> {
+    /// The size used to choose the pivot (the absolute value, or the 1-norm for [`C64`]).
+    fn pivot_size(self) -> f64;
+    /// `1 / self`.
+    fn recip(self) -> Self;
+}
+
+impl Entry for f64 {
+    #[inline]
+    fn pivot_size(self) -> f64 {
+        self.abs()
+    }
+    #[inline]
+    fn recip(self) -> Self {
+        1.0 / self
+    }
+}
+
+impl Entry for C64 {
+    #[inline]
+    fn pivot_size(self) -> f64 {
+        self.abs1()
+    }
+    #[inline]
+    fn recip(self) -> Self {
+        C64::recip(self)
+    }
+}
+
 /// In-place LU factorisation `P A = L U` with partial (row) pivoting.
 ///
 /// On return `a` holds `U` above the diagonal, the reciprocals `1 / u_kk` on
@@ -97,18 +127,19 @@ impl C64 {
 ///
 /// The loops run over all of `0..N` with the triangle selected by
 /// comparisons: with constant trip counts the compiler unrolls them for small
-/// `N` (5x5: 13 % fewer instructions than loops over `k + 1..N`, same
-/// arithmetic in the same order).
-pub fn lu_real<const N: usize>(
-    a: &mut [[f64; N]; N],
+/// `N` (5x5: 13 % fewer instructions for `f64`, 7 % for [`C64`], than loops
+/// over `k + 1..N`, same arithmetic in the same order). Complex matrices
+/// pivot on the 1-norm of the entries.
+pub fn lu<T: Entry, const N: usize>(
+    a: &mut [[T; N]; N],
     piv: &mut [usize; N],
 ) -> Result<(), Singular> {
     for k in 0..N {
         let mut p = k;
-        let mut best = a[k][k].abs();
+        let mut best = a[k][k].pivot_size();
         for i in 0..N {
             if i > k {
-                let v = a[i][k].abs();
+                let v = a[i][k].pivot_size();
                 if v > best {
                     best = v;
                     p = i;
@@ -122,7 +153,7 @@ pub fn lu_real<const N: usize>(
         if p != k {
             a.swap(p, k);
         }
-        let inv = 1.0 / a[k][k];
+        let inv = a[k][k].recip();
         a[k][k] = inv;
         let rowk = a[k];
         for i in 0..N {
@@ -131,7 +162,7 @@ pub fn lu_real<const N: usize>(
                 a[i][k] = m;
                 for j in 0..N {
                     if j > k {
-                        a[i][j] -= m * rowk[j];
+                        a[i][j] = a[i][j] - m * rowk[j];
                     }
                 }
             }
@@ -140,7 +171,7 @@ pub fn lu_real<const N: usize>(
     Ok(())
 }
 
-/// Solves `A x = b` in place with the factors from [`lu_real`].
+/// Solves `A x = b` in place with the real factors from [`lu`].
 ///
 /// All row interchanges are applied to `b` first, then forward substitution
 /// with `L`, then back substitution with `U`.
@@ -167,55 +198,7 @@ pub fn solve_real<const N: usize>(lu: &[[f64; N]; N], piv: &[usize; N], b: &mut 
     }
 }
 
-/// Complex version of [`lu_real`] (pivoting on the 1-norm of the entries;
-/// the diagonal holds `1 / u_kk`; loops as there: 5x5 7 % fewer
-/// instructions).
-pub fn lu_complex<const N: usize>(
-    a: &mut [[C64; N]; N],
-    piv: &mut [usize; N],
-) -> Result<(), Singular> {
-    for k in 0..N {
-        let mut p = k;
-        let mut best = a[k][k].abs1();
-        for i in 0..N {
-            if i > k {
-                let v = a[i][k].abs1();
-                if v > best {
-                    best = v;
-                    p = i;
-                }
-            }
-        }
-        if best == 0.0 || !best.is_finite() {
-            return Err(Singular);
-        }
-        piv[k] = p;
-        if p != k {
-            a.swap(p, k);
-        }
-        let inv = a[k][k].recip();
-        a[k][k] = inv;
-        let rowk = a[k];
-        for i in 0..N {
-            if i > k {
-                let x = a[i][k];
-                let (mr, mi) = (x.re * inv.re - x.im * inv.im, x.re * inv.im + x.im * inv.re);
-                a[i][k] = C64::new(mr, mi);
-                for j in 0..N {
-                    if j > k {
-                        let u = rowk[j];
-                        let e = &mut a[i][j];
-                        e.re -= mr * u.re - mi * u.im;
-                        e.im -= mr * u.im + mi * u.re;
-                    }
-                }
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Solves the complex system with the factors from [`lu_complex`]; the
+/// Solves the complex system with the complex factors from [`lu`]; the
 /// right-hand side is given and returned as separate real and imaginary parts.
 pub fn solve_complex<const N: usize>(
     lu: &[[C64; N]; N],
@@ -284,10 +267,10 @@ mod tests {
         for i in 0..3 {
             b[i] = (0..3).map(|j| a[i][j] * x[j]).sum();
         }
-        let mut lu = a;
+        let mut f = a;
         let mut piv = [0; 3];
-        lu_real(&mut lu, &mut piv).unwrap();
-        solve_real(&lu, &piv, &mut b);
+        lu(&mut f, &mut piv).unwrap();
+        solve_real(&f, &piv, &mut b);
         for i in 0..3 {
             assert!((b[i] - x[i]).abs() < 1e-14, "{b:?}");
         }
@@ -297,9 +280,9 @@ mod tests {
     fn singular_is_reported() {
         let mut a = [[1.0, 2.0], [2.0, 4.0]];
         let mut piv = [0; 2];
-        assert_eq!(lu_real(&mut a, &mut piv), Err(Singular));
+        assert_eq!(lu(&mut a, &mut piv), Err(Singular));
         let mut n = [[f64::NAN, 0.0], [0.0, 1.0]];
-        assert_eq!(lu_real(&mut n, &mut piv), Err(Singular));
+        assert_eq!(lu(&mut n, &mut piv), Err(Singular));
     }
 
     #[test]
@@ -325,10 +308,10 @@ mod tests {
             re[i] = s.re;
             im[i] = s.im;
         }
-        let mut lu = a;
+        let mut f = a;
         let mut piv = [0; 3];
-        lu_complex(&mut lu, &mut piv).unwrap();
-        solve_complex(&lu, &piv, &mut re, &mut im);
+        lu(&mut f, &mut piv).unwrap();
+        solve_complex(&f, &piv, &mut re, &mut im);
         for i in 0..3 {
             assert!((re[i] - x[i].re).abs() < 1e-14 && (im[i] - x[i].im).abs() < 1e-14);
         }

@@ -96,20 +96,9 @@ pub struct Outputs {
     pub A: f64,
 }
 
-/// All variables of the FMU: the target of the generated value-reference accessors.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct Variables {
-    /// Parameters.
-    pub params: Parameters,
-    /// Inputs.
-    pub inputs: Inputs,
-    /// Outputs.
-    pub outputs: Outputs,
-}
-
-// Value references (`vr::...`), `Variables::start_values()` and the get/set accessors, generated
-// by `build.rs` from `modelDescription.xml`.
-include!(concat!(env!("OUT_DIR"), "/variables_access.rs"));
+// `Variables` (parameters, inputs and outputs) with the value references and accessors that
+// `build.rs` generates from `modelDescription.xml`.
+hybrid_model::fmu_variables!();
 
 /// A parameter out of its physical range.
 #[derive(Debug, Clone, PartialEq)]

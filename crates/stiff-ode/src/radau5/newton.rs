@@ -7,7 +7,7 @@
 use super::quadrature::QuadCtl;
 use super::{CallCtx, Point, Radau5, StepValues};
 use crate::checks::all_finite;
-use crate::linalg::{C64, lu_complex, lu_real, solve_complex, solve_real};
+use crate::linalg::{C64, lu, solve_complex, solve_real};
 use crate::radau_coeffs::RadauCoeffs;
 use crate::system::OdeSystem;
 
@@ -261,8 +261,7 @@ impl<const N: usize> Radau5<N> {
             fac.e2[r][r] = C64::new(ar - j[r][r], ai);
         }
         self.stats.lu_decomps += 1;
-        let ok = lu_real(&mut fac.e1, &mut fac.p1).is_ok()
-            && lu_complex(&mut fac.e2, &mut fac.p2).is_ok();
+        let ok = lu(&mut fac.e1, &mut fac.p1).is_ok() && lu(&mut fac.e2, &mut fac.p2).is_ok();
         self.warm.h_lu = if ok { h } else { 0.0 };
         ok
     }
