@@ -65,14 +65,6 @@ impl Fmi2Model for Lag {
         Ok(())
     }
 
-    fn setup_experiment(&mut self, _: Option<f64>, _: f64, _: Option<f64>) -> Result<(), String> {
-        Ok(())
-    }
-
-    fn enter_initialization(&mut self, _: &mut Ctx<'_>) -> Result<(), ModelError> {
-        Ok(())
-    }
-
     fn exit_initialization(&mut self, _: &mut Ctx<'_>) -> Result<(), ModelError> {
         self.y = self.u; // start in steady state
         Ok(())

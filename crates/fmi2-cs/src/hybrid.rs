@@ -100,10 +100,6 @@ impl<M: HybridModel<N>, const N: usize> Fmi2Model for Simulation<M, N> {
         Ok(())
     }
 
-    fn enter_initialization(&mut self, _ctx: &mut Ctx<'_>) -> Result<(), ModelError> {
-        Ok(())
-    }
-
     fn exit_initialization(&mut self, ctx: &mut Ctx<'_>) -> Result<(), ModelError> {
         self.initialize().map_err(error)?;
         if declares::<M, N>(LOG_EVENTS) && ctx.log_enabled(Status::Ok, LOG_EVENTS) {

@@ -245,16 +245,21 @@ pub trait Fmi2Model: Clone + Send + 'static {
 
     /// Called by `fmi2SetupExperiment` (state `instantiated`). `tolerance` is `Some` when the
     /// importer defined one (checked finite and positive), `stop_time` likewise (checked
-    /// finite and not before `start_time`).
+    /// finite and not before `start_time`). By default the model takes no note of them.
     fn setup_experiment(
         &mut self,
-        tolerance: Option<f64>,
-        start_time: f64,
-        stop_time: Option<f64>,
-    ) -> Result<(), String>;
+        _tolerance: Option<f64>,
+        _start_time: f64,
+        _stop_time: Option<f64>,
+    ) -> Result<(), String> {
+        Ok(())
+    }
 
-    /// Called by `fmi2EnterInitializationMode`, after which all variables may be read.
-    fn enter_initialization(&mut self, ctx: &mut Ctx<'_>) -> Result<(), ModelError>;
+    /// Called by `fmi2EnterInitializationMode`, after which all variables may be read. By
+    /// default nothing happens.
+    fn enter_initialization(&mut self, _ctx: &mut Ctx<'_>) -> Result<(), ModelError> {
+        Ok(())
+    }
 
     /// Called by `fmi2ExitInitializationMode`: e.g. computes the initial (steady) state from
     /// the parameters and inputs set so far.

@@ -2,7 +2,7 @@
 //! steps past `t_end` answered from the dense output, resumed next call.
 mod common;
 
-use common::StiffLinear;
+use common::{StiffLinear, step_twin};
 use stiff_ode::{Integrator, MAX_KEY, MAX_QUAD, OdeSystem, Radau5, Settings};
 
 /// The stiff linear system with a quadrature (int y0 dt) and a key that the
@@ -172,20 +172,7 @@ fn save_restore_is_bit_exact_with_a_pending_step() {
     let mut pending_seen = 0;
     for k in 0..400 {
         let before = a.stats().interpolated;
-        // save, restore into a fresh solver, and continue both
-        let mut words = Vec::new();
-        a.save_warm(&mut words);
-        let mut b = Radau5::<2>::new(st);
-        b.restore_warm(&words).unwrap();
-        let (mut yb, mut qb) = (y, q);
-        a.integrate(&mut sys, t, &mut y, &mut q, t + dt).unwrap();
-        b.integrate(&mut sys, t, &mut yb, &mut qb, t + dt).unwrap();
-        assert_eq!(y.map(f64::to_bits), yb.map(f64::to_bits), "call {k}");
-        assert_eq!(q.map(f64::to_bits), qb.map(f64::to_bits), "call {k}");
-        let (mut wa, mut wb) = (Vec::new(), Vec::new());
-        a.save_warm(&mut wa);
-        b.save_warm(&mut wb);
-        assert_eq!(wa, wb, "call {k}");
+        step_twin(&mut a, &mut sys, t, dt, &mut y, &mut q, k);
         pending_seen += usize::from(a.stats().interpolated > before);
         t += dt;
     }

@@ -12,6 +12,9 @@
 //! quadratures of the flows and the state as long as the Newton iteration has
 //! converged: it measures the integration, not the model.
 
+mod common;
+
+use common::step_twin;
 use stiff_ode::{Integrator, MAX_KEY, MAX_QUAD, OdeSystem, Radau5, Settings};
 
 const P0: f64 = 101_325.0;
@@ -197,15 +200,7 @@ fn quadrature_control_is_bit_exact_across_save_and_restore() {
     let mut t = 0.0;
     let dt = 7e-5;
     for k in 0..300 {
-        let mut words = Vec::new();
-        a.save_warm(&mut words);
-        let mut b = Radau5::<2>::new(st);
-        b.restore_warm(&words).unwrap();
-        let (mut yb, mut qb) = (y, q);
-        a.integrate(&mut sys, t, &mut y, &mut q, t + dt).unwrap();
-        b.integrate(&mut sys, t, &mut yb, &mut qb, t + dt).unwrap();
-        assert_eq!(y.map(f64::to_bits), yb.map(f64::to_bits), "call {k}");
-        assert_eq!(q.map(f64::to_bits), qb.map(f64::to_bits), "call {k}");
+        step_twin(&mut a, &mut sys, t, dt, &mut y, &mut q, k);
         sys.advance_to(t + dt);
         t += dt;
     }

@@ -193,10 +193,6 @@ impl<const CS: bool> Fmi2Model for Ball<CS> {
         Ok(())
     }
 
-    fn enter_initialization(&mut self, _ctx: &mut Ctx<'_>) -> Result<(), ModelError> {
-        Ok(())
-    }
-
     fn exit_initialization(&mut self, _ctx: &mut Ctx<'_>) -> Result<(), ModelError> {
         Ok(())
     }

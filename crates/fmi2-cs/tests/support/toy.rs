@@ -45,15 +45,9 @@ const fn v(
     max: f64,
 ) -> VarInfo {
     VarInfo {
-        name,
-        vr,
-        ty,
-        causality,
-        variability,
         min,
         max,
-        nominal: 1.0,
-        unit: "",
+        ..VarInfo::new(name, vr, ty, causality, variability)
     }
 }
 
@@ -274,10 +268,6 @@ impl Fmi2Model for Toy {
 
     fn set_string(&mut self, _vr: u32, value: &str) -> Result<(), String> {
         self.label = value.to_owned();
-        Ok(())
-    }
-
-    fn setup_experiment(&mut self, _: Option<f64>, _: f64, _: Option<f64>) -> Result<(), String> {
         Ok(())
     }
 

@@ -296,3 +296,32 @@ impl OdeSystem<1> for Relay {
         EventAction::Continue
     }
 }
+
+/// Saves `a`'s warm state, restores it into a fresh solver `b`, and integrates both from `t`
+/// to `t + dt` (`a` on `y`, `q`; `b` on copies): the two must end bit-identical in the states,
+/// the quadratures and the warm state they save. `k` labels the call in a failure.
+#[allow(dead_code)]
+pub fn step_twin<S: OdeSystem<2>>(
+    a: &mut stiff_ode::Radau5<2>,
+    sys: &mut S,
+    t: f64,
+    dt: f64,
+    y: &mut [f64; 2],
+    q: &mut [f64; stiff_ode::MAX_QUAD],
+    k: usize,
+) {
+    use stiff_ode::Integrator;
+    let mut words = Vec::new();
+    a.save_warm(&mut words);
+    let mut b = stiff_ode::Radau5::<2>::new(*a.settings());
+    b.restore_warm(&words).unwrap();
+    let (mut yb, mut qb) = (*y, *q);
+    a.integrate(sys, t, y, q, t + dt).unwrap();
+    b.integrate(sys, t, &mut yb, &mut qb, t + dt).unwrap();
+    assert_eq!(y.map(f64::to_bits), yb.map(f64::to_bits), "call {k}");
+    assert_eq!(q.map(f64::to_bits), qb.map(f64::to_bits), "call {k}");
+    let (mut wa, mut wb) = (Vec::new(), Vec::new());
+    a.save_warm(&mut wa);
+    b.save_warm(&mut wb);
+    assert_eq!(wa, wb, "call {k}");
+}
