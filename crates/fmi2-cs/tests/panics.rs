@@ -15,29 +15,15 @@ const U: u32 = 0;
 const BOOM: u32 = 1;
 const N: u32 = 0;
 
-const fn var(name: &'static str, vr: u32, ty: VarType, c: Causality, v: Variability) -> VarInfo {
-    VarInfo {
-        name,
-        vr,
-        ty,
-        causality: c,
-        variability: v,
-        min: f64::NEG_INFINITY,
-        max: f64::INFINITY,
-        nominal: 1.0,
-        unit: "",
-    }
-}
-
 static VARS: [VarInfo; 3] = [
-    var(
+    VarInfo::new(
         "u",
         U,
         VarType::Real,
         Causality::Input,
         Variability::Continuous,
     ),
-    var(
+    VarInfo::new(
         "boom",
         BOOM,
         VarType::Real,
@@ -45,7 +31,7 @@ static VARS: [VarInfo; 3] = [
         Variability::Continuous,
     ),
     // Declared, but `get_integer` is not implemented: the default refuses.
-    var(
+    VarInfo::new(
         "n",
         N,
         VarType::Integer,
@@ -79,12 +65,6 @@ impl Fmi2Model for Bomb {
     }
     fn set_real(&mut self, _vr: u32, value: f64) -> Result<(), String> {
         self.u = value;
-        Ok(())
-    }
-    fn setup_experiment(&mut self, _: Option<f64>, _: f64, _: Option<f64>) -> Result<(), String> {
-        Ok(())
-    }
-    fn enter_initialization(&mut self, _: &mut Ctx<'_>) -> Result<(), ModelError> {
         Ok(())
     }
     fn exit_initialization(&mut self, _: &mut Ctx<'_>) -> Result<(), ModelError> {
