@@ -108,7 +108,17 @@ def pulse_response(fmu, delta_um, extra_params=None):
     """Solves the opening for 15 L/min at 2 MPa with clearance `delta_um` (and parameter
     overrides `extra_params`), runs the pulse and measures both edges."""
     params = dict(clearance_params(delta_um), **(extra_params or {}))
-    h_c_m, _ = solve_h_c(fmu, Q_INITIAL_LPM, params)
+    return measured_pulse(fmu, params, delta_um=delta_um)
+
+
+def measured_pulse(fmu, params, h_c_m=None, delta_um=None):
+    """The pulse with the parameter overrides `params` (the damper clearance included), from the
+    needle opening `h_c_m`, or if it is None the one that gives 15 L/min at 2 MPa; both edges
+    measured. `delta_um` labels the response (default: `damper.delta_t` in um)."""
+    if h_c_m is None:
+        h_c_m, _ = solve_h_c(fmu, Q_INITIAL_LPM, params)
+    if delta_um is None:
+        delta_um = params.get("damper.delta_t", fmu.start_value("damper.delta_t")) / M_PER_UM
     q_low = lpm(steady_point(fmu, params, h_c_m, DP_SETTING_PA, ("q_d",))["q_d"])
     q_high = lpm(steady_point(fmu, params, h_c_m, DP_MAX_PA, ("q_d",))["q_d"])
     t, trace = pulse_run(fmu, params, h_c_m)

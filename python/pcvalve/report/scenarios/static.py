@@ -101,9 +101,11 @@ class StaticResult:
         return self.curves[(case_key, q_ref_lpm)]
 
 
-def static_curve(fmu, case, q_ref_lpm, dp_grid_pa=DP_GRID_PA):
-    """Searches `h_c` for `q_ref_lpm` at 2 MPa and computes the curve along `dp_grid_pa`."""
-    h_c_m, _ = solve_h_c(fmu, q_ref_lpm, case.params)
+def static_curve(fmu, case, q_ref_lpm, dp_grid_pa=DP_GRID_PA, h_c_m=None):
+    """Searches `h_c` for `q_ref_lpm` at 2 MPa (unless the needle opening `h_c_m` is given) and
+    computes the curve along `dp_grid_pa`."""
+    if h_c_m is None:
+        h_c_m, _ = solve_h_c(fmu, q_ref_lpm, case.params)
     data = sweep(fmu, case.params, h_c_m, dp_grid_pa)
     dp, contact = data["dp_mpa"], data["contact"]
     q = lpm(data["q_d"])

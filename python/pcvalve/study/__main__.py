@@ -1,0 +1,7 @@
+"""`python -m pcvalve.study`: see `pcvalve.study.cli`."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())
