@@ -29,7 +29,9 @@ def parse(argv):
     p.add_argument("--out", type=Path, required=True, help="output folder (results/, report.md)")
     p.add_argument("--samples", type=int, default=None, help="override the study's sample count")
     p.add_argument("--scheduler", default=None, help="address of a running Dask scheduler")
-    p.add_argument("--workers", type=int, default=None, help="LocalCluster workers (default: cores)")
+    p.add_argument(
+        "--workers", type=int, default=None, help="LocalCluster workers (default: 1/core)"
+    )
     p.add_argument("--serial", action="store_true", help="no Dask: every sample in this process")
     p.add_argument("--fmu", type=Path, default=None, help=f"the FMU (default: {fmu_path()})")
     p.add_argument("--timeout", type=float, default=10.0, help="scheduler connect timeout, s")

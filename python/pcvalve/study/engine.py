@@ -77,7 +77,8 @@ def evaluate_batch(fmu_sha256, settings, columns, samples):
         except Exception as e:  # noqa: BLE001 - every failure becomes the sample's row
             last = fmu.last_message()
             row["status"] = "failed"
-            row["error"] = f"{type(e).__name__}: {e}" + (f" (last FMU message: {last})" if last else "")
+            note = f" (last FMU message: {last})" if last else ""
+            row["error"] = f"{type(e).__name__}: {e}{note}"
             row.update(dict.fromkeys(columns))
         rows.append(row)
     return rows

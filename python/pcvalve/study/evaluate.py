@@ -106,7 +106,8 @@ def check_settings(table, variables):
             allowed |= {"reference_flows_lpm", "dp_grid_mpa", "curve_mpa"}
         for key in section:
             if key not in allowed:
-                raise _error(f"{where}.{key}", f"unknown field (known: {', '.join(sorted(allowed))})")
+                known = ", ".join(sorted(allowed))
+                raise _error(f"{where}.{key}", f"unknown field (known: {known})")
         needle = section.get("needle", "per_sample")
         if needle not in NEEDLE_MODES:
             raise _error(f"{where}.needle", f"{needle!r} is not one of {', '.join(NEEDLE_MODES)}")
@@ -136,8 +137,11 @@ def check_settings(table, variables):
             for i, p in enumerate(curve):
                 if not any(abs(p - x) < 1e-9 for x in grid):
                     raise _error(f"{where}.curve_mpa[{i}]", f"{p} MPa is not on dp_grid_mpa")
-            s.update(reference_flows_lpm=[float(q) for q in flows], grid_mpa=grid,
-                     curve_mpa=[float(p) for p in curve])
+            s.update(
+                reference_flows_lpm=[float(q) for q in flows],
+                grid_mpa=grid,
+                curve_mpa=[float(p) for p in curve],
+            )
             for f in foms:
                 if f in STATIC_OVERALL:
                     columns.append(f)
@@ -187,6 +191,13 @@ def _masked(values, mask, fn):
     return float(fn(v)) if v.size else math.nan
 
 
+def _finite(fn, values):
+    """`fn` of the finite `values`, NaN if there is none."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    return float(fn(v)) if v.size else math.nan
+
+
 def _static(fmu, s, params, base):
     out = {}
     grid_pa = np.array(s["grid_mpa"]) * PA_PER_MPA
@@ -221,8 +232,8 @@ def _static(fmu, s, params, base):
             i = int(np.argmin(np.abs(dp - p)))
             for f, values in curves.items():
                 out[f"{f}@{tag}@{pressure_tag(p)}"] = float(values[i])
-    out["sigma_worst"] = float(np.nanmin(sigma_mins)) if not np.all(np.isnan(sigma_mins)) else math.nan
-    out["dq_plus_max_pct"] = float(np.nanmax(dq)) if not np.all(np.isnan(dq)) else math.nan
+    out["sigma_worst"] = _finite(np.min, sigma_mins)
+    out["dq_plus_max_pct"] = _finite(np.max, dq)
     return out
 
 

@@ -146,8 +146,14 @@ def _plot_map(study, ok, nom, plot, out, fmu):
             px.display(xs), py.display(ys), grid, shading="nearest", vmin=vmin, vmax=vmax
         )
         if k == k_mark:
-            ax.plot(px.display(mark[px.name]), py.display(mark[py.name]), "r*", ms=14,
-                    mec="w", label="paper's choice")
+            ax.plot(
+                px.display(mark[px.name]),
+                py.display(mark[py.name]),
+                "r*",
+                ms=14,
+                mec="w",
+                label="paper's choice",
+            )
             ax.legend(fontsize=7, loc="upper right")
         ax.set_title(f"{pp.name} = {pp.display(pv):.3g} {pp.unit}", fontsize=8)
         ax.set_xlabel(f"{px.name}, {px.unit}")
@@ -224,7 +230,9 @@ def _curve_table(study, ok, nom, base):
     """Percentiles of a curve figure of merit: rows pressures, columns reference flows."""
     flows = _flows(study)
     lines = [
-        "| dp, MPa | " + " | ".join(f"{q:g} L/min: p0.5 / p50 / p99.5 (nominal)" for q in flows) + " |",
+        "| dp, MPa | "
+        + " | ".join(f"{q:g} L/min: p0.5 / p50 / p99.5 (nominal)" for q in flows)
+        + " |",
         "|---" * (1 + len(flows)) + "|",
     ]
     for p in _curve_mpa(study):
@@ -263,8 +271,9 @@ def _sweep_table(study, ok, nom):
     p = study.parameters[0]
     x = _column(ok, p.name)
     order = np.argsort(x)
-    cols = [c for c in study.fom_columns if "@" not in c or c.count("@") == 1 or
-            c.endswith("@8mpa")]
+    cols = [
+        c for c in study.fom_columns if "@" not in c or c.count("@") == 1 or c.endswith("@8mpa")
+    ]
     lines = [
         f"| figure of merit | nominal | at {p.display(x[order[0]]):.4g} {p.unit} | at "
         f"{p.display(x[order[-1]]):.4g} {p.unit} | change over the range, % of nominal |",
@@ -290,9 +299,7 @@ def _map_table(study, ok, nom):
     params = {n: _column(ok, n) for n in names}
 
     def where(i):
-        return ", ".join(
-            f"{_param(study, n).display(params[n][i]):.3g}" for n in names
-        )
+        return ", ".join(f"{_param(study, n).display(params[n][i]):.3g}" for n in names)
 
     for c in study.fom_columns:
         v = _column(ok, c)
@@ -357,8 +364,9 @@ def write(study, out, fmu, summary):
         lines += [f"The nominal valve failed: {nom['error']}", ""]
     if failed.num_rows:
         errors = {}
-        for s, e in zip(failed.column("sample").to_pylist(), failed.column("error").to_pylist(),
-                        strict=True):
+        for s, e in zip(
+            failed.column("sample").to_pylist(), failed.column("error").to_pylist(), strict=True
+        ):
             errors.setdefault(e, []).append(s)
         lines += ["## Failed samples", "", "| samples | error |", "|---|---|"]
         for e, ss in sorted(errors.items(), key=lambda kv: -len(kv[1]))[:20]:
@@ -368,11 +376,15 @@ def write(study, out, fmu, summary):
         lines += ["## Checks", "", "| claim | test | samples for which it holds |", "|---|---|---|"]
         for c in study.checks:
             frac, k = check_fraction(ok, c)
-            cond = c["fom"] + (f", first > {c['above']}" if "above" in c else "") + (
-                f", first < {c['below']}" if "below" in c else ""
+            cond = (
+                c["fom"]
+                + (f", first > {c['above']}" if "above" in c else "")
+                + (f", first < {c['below']}" if "below" in c else "")
             )
-            lines.append(f"| {c.get('claim', '')} | `{cond}` | {k} of {ok.num_rows} "
-                         f"({_fmt(frac * 100, 3)} %) |")
+            lines.append(
+                f"| {c.get('claim', '')} | `{cond}` | {k} of {ok.num_rows} "
+                f"({_fmt(frac * 100, 3)} %) |"
+            )
         lines.append("")
     scalar = [c for c in study.fom_columns if c.count("@") < 2]
     if study.method == "grid" and len(study.parameters) == 1:

@@ -228,7 +228,8 @@ def _parameter(entry, i, variables):
             kw["mean"] = _si(entry["mean"], unit, f"{where}.mean")
         else:
             kw["mean"] = float(var.start)
-        kw["std"] = _si(_take(entry, "std", where, None, required=True), unit, f"{where}.std", False)
+        std = _take(entry, "std", where, None, required=True)
+        kw["std"] = _si(std, unit, f"{where}.std", offset=False)
         if not kw["std"] > 0:
             raise StudyError(f"{where}.std: must be positive")
         kw["clip_sigma"] = float(entry.get("clip_sigma", DEFAULT_CLIP_SIGMA))
@@ -258,8 +259,13 @@ def _parameter(entry, i, variables):
     lo, hi = p.support()
     _in_range(variables, name, lo, hi, where)
     for tied, factor in p.also.items():
-        _in_range(variables, tied, min(factor * lo, factor * hi), max(factor * lo, factor * hi),
-                  f"{where}.also.{tied}")
+        _in_range(
+            variables,
+            tied,
+            min(factor * lo, factor * hi),
+            max(factor * lo, factor * hi),
+            f"{where}.also.{tied}",
+        )
     return p
 
 
@@ -355,4 +361,3 @@ def _check_references(study):
         for f in fom.split(">"):
             if f.strip() not in known:
                 raise StudyError(f"{where}.fom: {f.strip()!r} is not a column of this study")
-
