@@ -105,9 +105,8 @@ def _plot_band(study, ok, nom, plot, out):
 
 def _plot_histogram(study, ok, nom, plot, out):
     base = plot["fom"]
-    cols = [c for c in study.fom_columns if c == base or c.split("@")[0] == base]
     fig, ax = plt.subplots(figsize=(6.4, 3.8))
-    for i, c in enumerate(cols):
+    for i, c in enumerate(_columns_of(study, base)):
         v = _column(ok, c)
         v = v[np.isfinite(v)]
         if v.size:
@@ -164,17 +163,28 @@ def _plot_map(study, ok, nom, plot, out, fmu):
     plt.close(fig)
 
 
+def _columns_of(study, fom, at_mpa=None):
+    """The columns of a figure of merit (all reference flows; one curve pressure)."""
+    cols = [c for c in study.fom_columns if c == fom or c.split("@")[0] == fom]
+    if at_mpa is not None:
+        cols = [c for c in cols if c.endswith("@" + evaluate.pressure_tag(at_mpa))]
+    return cols
+
+
 def _plot_line(study, ok, nom, plot, out):
     fom = plot["fom"]
     p = study.parameters[0]
     x = p.display(_column(ok, p.name))
     order = np.argsort(x)
-    cols = [c for c in study.fom_columns if c == fom or c.split("@")[0] == fom]
+    relative = plot.get("relative", False)
     fig, ax = plt.subplots(figsize=(6.4, 3.8))
-    for i, c in enumerate(cols):
-        ax.plot(x[order], _column(ok, c)[order], "o-", ms=3, color=f"C{i}", label=c)
+    for i, c in enumerate(_columns_of(study, fom, plot.get("at_mpa"))):
+        y = _column(ok, c)[order]
+        if relative:
+            y = (y / nom[c] - 1.0) * 100.0 if c in nom else y * np.nan
+        ax.plot(x[order], y, "o-", ms=3, color=f"C{i}", label=c)
     ax.set_xlabel(f"{p.name}, {p.unit}")
-    ax.set_ylabel(fom)
+    ax.set_ylabel(f"{fom}: change against nominal, %" if relative else fom)
     ax.set_title(plot.get("title", fom), fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
@@ -271,9 +281,7 @@ def _sweep_table(study, ok, nom):
     p = study.parameters[0]
     x = _column(ok, p.name)
     order = np.argsort(x)
-    cols = [
-        c for c in study.fom_columns if "@" not in c or c.count("@") == 1 or c.endswith("@8mpa")
-    ]
+    cols = study.fom_columns
     lines = [
         f"| figure of merit | nominal | at {p.display(x[order[0]]):.4g} {p.unit} | at "
         f"{p.display(x[order[-1]]):.4g} {p.unit} | change over the range, % of nominal |",

@@ -344,7 +344,9 @@ def _check_references(study):
     bases = {c.split("@")[0] for c in study.fom_columns}
     for i, plot in enumerate(study.plots):
         where = f"plot[{i}]"
-        _check_keys(plot, {"kind", "fom", "x", "y", "panel", "title", "file", "mark"}, where)
+        _check_keys(
+            plot, {"kind", "fom", "x", "y", "panel", "title", "file", "at_mpa", "relative"}, where
+        )
         kind = _take(plot, "kind", where, str, required=True)
         if kind not in ("band", "histogram", "map", "line"):
             raise StudyError(f"{where}.kind: {kind!r} is not one of band, histogram, map, line")
