@@ -10,6 +10,9 @@
 #   make fmu     build and pack target/fmu/*.fmu (linux64 and win64 binaries) and the FMI
 #                cross-check tree target/cross-check with FMPy's results
 #   make bench   cargo bench --bench fig6 and Fig. 6 through fmpy (CS, ME, RK4); figures in target/bench/
+#   make study   a design study on Dask: STUDY=studies/<name>.toml OUT=<dir> [SAMPLES=<n>]
+#                [SCHEDULER=tcp://HOST:PORT] (default: the tolerance study into target/study/)
+#   make study-bench  samples/s of the study runner: serial loop, Dask with 1 and 2 workers
 #   make reliability  the long reliability runs (fuzzing, API sequences, stress, valgrind; ~45 min)
 #   make clean   remove build outputs (target/); `make distclean` also removes .venv
 
@@ -35,13 +38,25 @@ PACK := $(CARGO) run --release -p fmu-pack
 # FMPy imports the cross-check tree that fmu-pack writes next to the FMUs.
 CROSS_CHECK := $(PY) -m pcvalve.cross_check $(TARGET_DIR)/cross-check
 
-.PHONY: help bootstrap fmu test demo bench reliability clean distclean
+# The design studies (python -m pcvalve.study): the study file, the output folder, an optional
+# sample count and the address of a running Dask scheduler (default: a LocalCluster here).
+STUDY ?= studies/tolerance.toml
+OUT ?= $(TARGET_DIR)/study/$(basename $(notdir $(STUDY)))
+SAMPLES ?=
+SCHEDULER ?=
+STUDY_ARGS = $(if $(SAMPLES),--samples $(SAMPLES)) $(if $(SCHEDULER),--scheduler $(SCHEDULER))
+# The small studies of `make demo` (name:samples, empty: the study's own count), computed afresh.
+DEMO_STUDIES := tolerance:300 temperature: damper_map:
+
+.PHONY: help bootstrap fmu test demo bench reliability clean distclean study study-bench
 
 help:
 	@echo "make demo       pack the FMU and write the report to $(REPORT)"
 	@echo "make test       fmt, clippy, ruff, cargo test, pack the FMUs, Windows DLLs under wine, pytest tests/python"
 	@echo "make fmu        build and pack the FMUs ($(FMU), ...) and $(TARGET_DIR)/cross-check"
 	@echo "make bench      cargo bench --bench fig6, Fig. 6 through fmpy (figures in $(TARGET_DIR)/bench)"
+	@echo "make study      STUDY=studies/<name>.toml OUT=<dir> [SAMPLES=<n>] [SCHEDULER=tcp://HOST:PORT]"
+	@echo "make study-bench  samples/s of the study runner (serial, Dask 1 and 2 workers)"
 	@echo "make reliability  long runs: scripts/reliability all (about 45 min; docs/RELIABILITY.md)"
 	@echo "make clean      remove target/ (make distclean also removes .venv)"
 
@@ -86,6 +101,12 @@ demo: fmu
 	$(PY) -m pcvalve.report --out "$(REPORT)"
 	@echo "==> demo: the test rig (pump, accumulator, bypass and PC valve): $(PY) -m pcvalve.rig --out $(REPORT)/rig"
 	$(PY) -m pcvalve.rig --out "$(REPORT)/rig"
+	@for s in $(DEMO_STUDIES); do \
+	    name=$${s%%:*}; n=$${s#*:}; \
+	    echo "==> demo: study $$name: $(PY) -m pcvalve.study studies/$$name.toml --out $(REPORT)/study/$$name $${n:+--samples $$n}"; \
+	    rm -rf "$(REPORT)/study/$$name"; \
+	    $(PY) -m pcvalve.study studies/$$name.toml --out "$(REPORT)/study/$$name" $${n:+--samples $$n} --no-progress; \
+	done
 	@echo "==> demo: done; results in $(REPORT)/"
 
 # The benchmark prints its figures; they are kept in $(BENCH_OUT), not in the docs.
@@ -96,6 +117,16 @@ bench: bootstrap
 	@echo "==> bench: Fig. 6 through fmpy as CS, ME and the paper's RK4 (figures also in $(BENCH_IF_OUT))"
 	$(PACK)
 	$(PY) -m pcvalve.bench_interfaces "$(FMU)" | tee "$(BENCH_IF_OUT)"
+
+study: fmu
+	@echo "==> study: $(PY) -m pcvalve.study $(STUDY) --out $(OUT) $(STUDY_ARGS)"
+	$(PY) -m pcvalve.study "$(STUDY)" --out "$(OUT)" $(STUDY_ARGS)
+
+study-bench: bootstrap
+	@echo "==> study-bench: $(PY) -m pcvalve.study.bench (figures also in $(TARGET_DIR)/bench/study.txt)"
+	$(PACK)
+	@mkdir -p "$(TARGET_DIR)/bench"
+	$(PY) -m pcvalve.study.bench | tee "$(TARGET_DIR)/bench/study.txt"
 
 reliability: bootstrap
 	@echo "==> reliability: scripts/reliability all (fuzzing, API sequences, stress, valgrind)"

@@ -212,7 +212,7 @@ def connect(scheduler=None, workers=None, timeout_s=10.0):
         n_workers=workers or os.cpu_count() or 1,
         threads_per_worker=1,
         processes=True,
-        dashboard_address=None,
+        dashboard_address=":0",
     )
     return Client(cluster), cluster
 
