@@ -275,6 +275,24 @@ def check_fraction(ok, check):
     return (float(holds.sum()) / n if n else math.nan), int(holds.sum())
 
 
+def _drivers_table(study, ok, cols):
+    """Monte Carlo: for each figure of merit, the varied parameters it correlates with most
+    (Pearson's r over the samples)."""
+    names = study.parameter_columns()
+    params = {n: _column(ok, n) for n in names}
+    lines = ["| figure of merit | strongest correlations (Pearson r) |", "|---|---|"]
+    for c in cols:
+        v = _column(ok, c)
+        rs = []
+        for n in names:
+            sel = np.isfinite(v) & np.isfinite(params[n])
+            if sel.sum() > 2 and np.std(v[sel]) > 0 and np.std(params[n][sel]) > 0:
+                rs.append((float(np.corrcoef(v[sel], params[n][sel])[0, 1]), n))
+        rs.sort(key=lambda t: -abs(t[0]))
+        lines.append(f"| {c} | " + ", ".join(f"`{n}` {r:+.2f}" for r, n in rs[:3]) + " |")
+    return lines
+
+
 def _sweep_table(study, ok, nom):
     """One-parameter grid: each figure of merit at every grid value, and its change over the
     grid relative to the nominal value."""
@@ -401,6 +419,7 @@ def write(study, out, fmu, summary):
         lines += ["## Figures of merit over the grid", ""] + _map_table(study, ok, nom) + [""]
     else:
         lines += ["## Figures of merit", ""] + _stats_table(study, ok, nom, scalar) + [""]
+        lines += ["### What drives them", ""] + _drivers_table(study, ok, scalar) + [""]
         for b in sorted({c.split("@")[0] for c in study.fom_columns if c.count("@") == 2}):
             lines += [f"### `{b}` along the pressure range", ""]
             lines += _curve_table(study, ok, nom, b) + [""]
