@@ -26,12 +26,20 @@ from ..report.run import provenance
 from . import engine, spec
 
 
-def _timed_run(study, fmu, prov, **kw):
+def _timed_run(study, fmu, prov, client=None, **kw):
+    """`(wall s, [(batch wall s, batch CPU s, samples)])` of one run into a fresh folder."""
+    if client is not None:
+        client.run(engine.batch_times, clear=True)
+    engine.batch_times(clear=True)
     with tempfile.TemporaryDirectory(prefix="pcvalve-study-bench-") as out:
-        summary = engine.run_study(study, out, fmu.path, prov, progress=False, **kw)
+        summary = engine.run_study(study, out, fmu.path, prov, progress=False, client=client, **kw)
     if summary.computed_samples != study.samples:
         raise RuntimeError(f"computed {summary.computed_samples} of {study.samples} samples")
-    return summary.wall_s
+    if client is None:
+        batches = engine.batch_times(clear=True)
+    else:
+        batches = [b for times in client.run(engine.batch_times).values() for b in times]
+    return summary.wall_s, batches
 
 
 def main(argv=None):
@@ -54,7 +62,7 @@ def main(argv=None):
             f"{study.batch_size}; {os.cpu_count()} cores, load average before: "
             f"{', '.join(f'{x:.1f}' for x in os.getloadavg())}"
         )
-        times = {"serial loop": _timed_run(study, fmu, prov, serial=True)}
+        runs = {"serial loop": (1, *_timed_run(study, fmu, prov, serial=True))}
         for n in (1, 2):
             t0 = time.perf_counter()
             with (
@@ -64,42 +72,61 @@ def main(argv=None):
                 Client(cluster) as client,
             ):
                 startup = time.perf_counter() - t0
-                times[f"Dask, {n} worker{'s' if n > 1 else ''}"] = _timed_run(
-                    study, fmu, prov, client=client
+                runs[f"Dask, {n} worker{'s' if n > 1 else ''}"] = (
+                    n,
+                    *_timed_run(study, fmu, prov, client=client),
                 )
             print(f"  (LocalCluster with {n} worker(s) started in {startup:.1f} s, not counted)")
-    serial = times["serial loop"]
-    print("\n| run | wall, s | samples/s | against ideal scaling of the serial loop |")
-    print("|---|---|---|---|")
-    for name, t in times.items():
-        workers = 2 if "2 workers" in name else 1
-        ideal = serial / workers
-        print(
-            f"| {name} | {t:.2f} | {study.samples / t:.1f} | "
-            f"{'-' if name == 'serial loop' else f'{(t / ideal - 1) * 100:+.1f} %'} |"
-        )
-    per_sample = serial / study.samples
-    eff2 = serial / 2 / times["Dask, 2 workers"]
-    print(f"\nper-sample cost (serial loop): {per_sample * 1e3:.1f} ms")
+    serial = runs["serial loop"][1]
     print(
-        f"Dask with 2 workers: {eff2 * 100:.0f} % of ideal scaling "
-        f"(overhead {(1 / eff2 - 1) * 100:.1f} %)"
+        "\n| run | wall, s | samples/s | wall against ideal scaling of the serial loop | "
+        "CPU per sample, ms | workers busy in batches |"
+    )
+    print("|---|---|---|---|---|---|")
+    for name, (workers, wall, batches) in runs.items():
+        ideal = serial / workers
+        busy = sum(b[0] for b in batches) / (workers * wall)
+        cpu = sum(b[1] for b in batches) / study.samples
+        against = (
+            "-" if workers == 1 and name == "serial loop" else f"{(wall / ideal - 1) * 100:+.1f} %"
+        )
+        print(
+            f"| {name} | {wall:.2f} | {study.samples / wall:.1f} | {against} | {cpu * 1e3:.1f} | "
+            f"{busy * 100:.0f} % |"
+        )
+    print(
+        "(workers busy in batches: the batches' wall time over workers x the run's wall time; "
+        "the rest is Dask's scheduling, transfer and idle time at the end. On a loaded machine "
+        "the batches themselves run slower, which the wall columns show and this does not.)"
+    )
+    per_sample = serial / study.samples
+    cpu_sample = sum(b[1] for b in runs["serial loop"][2]) / study.samples
+    _, wall2, batches2 = runs["Dask, 2 workers"]
+    busy2 = sum(b[0] for b in batches2) / (2 * wall2)
+    eff2 = serial / 2 / wall2
+    print(
+        f"\nper-sample cost, serial loop: {per_sample * 1e3:.1f} ms wall, "
+        f"{cpu_sample * 1e3:.1f} ms CPU"
+    )
+    print(
+        f"Dask with 2 workers: {eff2 * 100:.0f} % of ideal scaling by wall time "
+        f"(overhead {(1 / eff2 - 1) * 100:.1f} %); workers busy in batches {busy2 * 100:.1f} % "
+        f"(Dask's own overhead {(1 / busy2 - 1) * 100:.1f} %)"
     )
     here = n_full * per_sample / 2 / eff2
+    free = n_full * cpu_sample / 2 / busy2
     print(
-        f"{n_full} samples on this machine (2 workers, measured efficiency): "
-        f"{here:.0f} s = {here / 60:.1f} min"
+        f"{n_full} samples on this machine, 2 workers: {here:.0f} s = {here / 60:.1f} min at "
+        f"the measured wall rates; {free:.0f} s = {free / 60:.1f} min on two free cores"
     )
-    for eff in (1.0, 0.9):
-        t = n_full * per_sample / args.cores / eff
-        print(
-            f"{n_full} samples on {args.cores} cores at {eff * 100:.0f} % efficiency: "
-            f"{t:.1f} s (plus the cluster's start-up)"
-        )
     batches = -(-n_full // full_study.batch_size)
+    rounds = -(-batches // args.cores)
+    t_batch = full_study.batch_size * cpu_sample / busy2
+    t = max(n_full * cpu_sample / args.cores / busy2, rounds * t_batch)
     print(
-        f"  ({batches} batches of {full_study.batch_size}: {batches / args.cores:.1f} per core; "
-        f"one batch {full_study.batch_size * per_sample:.2f} s)"
+        f"{n_full} samples on {args.cores} free cores: {t:.1f} s plus the cluster's start-up "
+        f"({batches} batches of {full_study.batch_size}, {rounds} round(s) of {t_batch:.2f} s; "
+        "smaller batches would even out the rounds)"
     )
     return 0
 

@@ -42,6 +42,17 @@ METADATA_KEY = b"pcvalve.study"
 # The FMU files this process knows, by SHA-256: set by the worker plugin on a worker, by
 # `run_study` for a serial run.
 _FMU_FILES: dict[str, str] = {}
+# `(wall s, CPU s, samples)` of every batch this process evaluated (`batch_times`).
+_BATCH_TIMES: list[tuple[float, float, int]] = []
+
+
+def batch_times(clear=False):
+    """The wall and CPU time of every batch this process evaluated (for the benchmark; on a
+    worker through `Client.run`)."""
+    times = list(_BATCH_TIMES)
+    if clear:
+        _BATCH_TIMES.clear()
+    return times
 
 
 class FMUOnWorker(WorkerPlugin):
@@ -67,6 +78,7 @@ def evaluate_batch(fmu_sha256, settings, columns, samples):
     path = _FMU_FILES.get(fmu_sha256)
     if path is None:
         raise RuntimeError(f"FMU {fmu_sha256[:16]} is not installed in this process")
+    t0, c0 = time.perf_counter(), time.process_time()
     fmu = evaluate.fmu_for(path)
     rows = []
     for index, values in samples:
@@ -81,6 +93,7 @@ def evaluate_batch(fmu_sha256, settings, columns, samples):
             row["error"] = f"{type(e).__name__}: {e}{note}"
             row.update(dict.fromkeys(columns))
         rows.append(row)
+    _BATCH_TIMES.append((time.perf_counter() - t0, time.process_time() - c0, len(rows)))
     return rows
 
 
