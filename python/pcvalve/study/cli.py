@@ -76,6 +76,14 @@ def main(argv=None):
     except spec.StudyError as e:
         print(f"pcvalve.study: error: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        done = len(engine.done_samples(args.out))
+        print(
+            f"pcvalve.study: interrupted; {done} samples are kept in {args.out}/results, the same "
+            "command resumes",
+            file=sys.stderr,
+        )
+        return 130
     finally:
         if client is not None:
             client.close()
