@@ -136,7 +136,9 @@ class Study:
             "method": self.method,
             "seed": self.seed,
             "base": self.base,
-            "parameters": [p.__dict__ for p in self.parameters],
+            "parameters": [
+                {k: v for k, v in p.__dict__.items() if k != "note"} for p in self.parameters
+            ],
             "evaluate": self.evaluate,
         }
         return hashlib.sha256(json.dumps(keyed, sort_keys=True, default=str).encode()).hexdigest()
@@ -292,6 +294,12 @@ def load(path, model_description, samples=None):
         if var.type == "Real":
             value = _si(value, "1", f"base.{key}")
             _in_range(variables, key, value, value, f"base.{key}")
+        elif var.type == "Integer":
+            if not isinstance(value, int) or isinstance(value, bool):
+                raise StudyError(f"base.{key}: {key} is an Integer, got {value!r}")
+            _in_range(variables, key, value, value, f"base.{key}")
+        elif var.type == "Boolean" and not isinstance(value, bool):
+            raise StudyError(f"base.{key}: {key} is a Boolean (true or false), got {value!r}")
         base[key] = value
     entries = _take(doc, "parameter", "study file", list, required=True)
     parameters = [_parameter(e, i, variables) for i, e in enumerate(entries)]
