@@ -374,3 +374,37 @@ def test_shipped_studies_are_valid(fmu_path):
     t = loaded["temperature"]
     lo, hi = t.parameters[0].support()
     assert (lo - 273.15, hi - 273.15) == pytest.approx((5.0, 60.0))
+
+
+def test_cli_writes_plots_and_report(tiny_file, fmu_path, tmp_path):
+    path = tmp_path / "plotted.toml"
+    path.write_text(
+        tiny_file.read_text().replace("samples = 40", "samples = 6")
+        + """
+[[plot]]
+kind = "band"
+fom = "r_m"
+
+[[plot]]
+kind = "histogram"
+fom = "dq_plus_pct"
+
+[[check]]
+fom = "r_m@2.7lpm@8mpa"
+above = 0.5
+claim = "above one half"
+"""
+    )
+    out = tmp_path / "out"
+    rc = cli.main(
+        [str(path), "--out", str(out), "--serial", "--no-progress", "--fmu", str(fmu_path)]
+    )
+    assert rc == 0
+    pngs = sorted(p.name for p in out.glob("*.png"))
+    assert len(pngs) == 2 and all((out / p).stat().st_size > 1000 for p in pngs)
+    text = (out / "report.md").read_text()
+    assert "6 samples in `results/` (6 ok, 0 failed)" in text
+    assert all(f"]({p})" in text for p in pngs)
+    r_m = engine.read_results(out).column("r_m@2.7lpm@8mpa").to_pylist()
+    above = sum(v > 0.5 for v in r_m)
+    assert f"| above one half | `r_m@2.7lpm@8mpa, first > 0.5` | {above} of 6 " in text
