@@ -140,6 +140,22 @@ pub const CASES: &[Case] = &[
         output_every: 1,
     },
     Case {
+        fmu: "TableSource",
+        name: "TableSource",
+        summary: "The table at its start values, the ramp from (0 s, 0) to (1 s, 1), over 2 s: y \
+                  rises linearly to 1 and holds.",
+        settings: Settings {
+            start: 0.0,
+            stop: 2.0,
+            step: 1e-2,
+            rel_tol: 1e-6,
+        },
+        input_names: &[],
+        input_rows: &[],
+        outputs: &["y"],
+        output_every: 1,
+    },
+    Case {
         fmu: "Accumulator",
         name: "Accumulator",
         summary: "The accumulator filled at 10 L/min (q_in) for 0.5 s, then emptied at 10 L/min \

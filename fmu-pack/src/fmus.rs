@@ -19,4 +19,5 @@ pub const FMUS: &[FmuSpec] = &[
     FmuSpec { package: "piston-pump", dir: "fmus/piston-pump", docs: "fmus/piston-pump/documentation.md" },
     FmuSpec { package: "needle-valve", dir: "fmus/needle-valve", docs: "fmus/needle-valve/documentation.md" },
     FmuSpec { package: "accumulator", dir: "fmus/accumulator", docs: "fmus/accumulator/documentation.md" },
+    FmuSpec { package: "table-source", dir: "fmus/table-source", docs: "fmus/table-source/documentation.md" },
 ];

@@ -17,7 +17,7 @@ from pcvalve.units import M3S_PER_LPM, P_ATM_PA, PA_PER_MPA
 RIG_FMUS = (PUMP, NODE, BYPASS)
 
 
-@pytest.mark.parametrize("ident", RIG_FMUS)
+@pytest.mark.parametrize("ident", (*RIG_FMUS, "TableSource"))
 def test_fmpy_validation_passes(ident):
     assert validate_fmu(str(fmu_path(ident))) == []
 
