@@ -145,6 +145,10 @@ def test_the_schedule_follows_the_steady_openings(ssp):
     assert values["tank.y_1"] == values["valve.p_d"] == P_ATM_PA
 
 
+def test_the_default_set_is_shipped_whole_as_bound(ssp):
+    assert engines.bound_parameter_set(ssp) == rig.read_parameter_set(ssp, "Rig.ssv")
+
+
 def test_a_missing_fmu_is_refused_naming_the_component(tmp_path):
     empty = tmp_path / "fmus"
     empty.mkdir()

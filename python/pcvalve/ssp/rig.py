@@ -19,12 +19,13 @@ interpolated linearly in time by the table. The fmpy master's operator adds a sl
 for the pressure it reads; a system file has no such feedback, so the schedule is open loop.
 
 Parameter sets (`.ssv`), each a complete configuration of the rig, names `<component>.<var>`:
-the default (`Rig.ssv`, bound on the system: the compensated valve at 15 L/min without
-friction, `rig.system.RigSetup()`), the three rings (friction `pc.F_c` fitted by the report to
-the paper's hysteresis, `report.scenarios.hysteresis`), the three damper clearances
-(`report.scenarios.dynamic`) and the four reference flows (`paper.REFERENCE_FLOWS_LPM`), each
-with the needle opening `h_c` for its reference flow at 2 MPa (`report.steady.solve_h_c`), the
-steady start pressure and the schedule of its own steady states.
+the default (the compensated valve at 15 L/min without friction, `rig.system.RigSetup()`;
+bound on the components as `Rig_<component>.ssv`, and shipped as one unbound set, `Rig.ssv`),
+the three rings (friction `pc.F_c` fitted by the report to the paper's hysteresis,
+`report.scenarios.hysteresis`), the three damper clearances (`report.scenarios.dynamic`) and
+the four reference flows (`paper.REFERENCE_FLOWS_LPM`), each with the needle opening `h_c` for
+its reference flow at 2 MPa (`report.steady.solve_h_c`), the steady start pressure and the
+schedule of its own steady states.
 """
 
 from __future__ import annotations
@@ -303,11 +304,11 @@ def rig_system(
     step: float = STEP,
 ) -> w.System:
     """The rig as an SSP system: the first configuration (the default) is bound, one `.ssv`
-    per component, the others are shipped unbound."""
+    per component; every configuration is also shipped as one unbound `.ssv` of the whole
+    system."""
     configs = configs if configs is not None else configurations()
     default, others = configs[0], configs[1:]
-    # The default is bound on each component (libcosim reads component bindings only); the
-    # others are complete configurations, unbound, named by component.
+    # The default is bound on each component (libcosim reads component bindings only).
     values = parameters(default, plan)
     sets = [
         w.ParameterSet(
@@ -323,15 +324,17 @@ def rig_system(
         )
         for comp in COMPONENTS
     ]
+    # Every configuration, the default too, also as one unbound set of the whole system: what
+    # an engine that takes one parameter set (fmpy) is given.
     sets += [
         w.ParameterSet(
             name=c.name,
             file=c.file,
-            parameters=parameters(c, plan),
+            parameters=values if c is default else parameters(c, plan),
             bound=False,
             description=c.description,
         )
-        for c in others
+        for c in (default, *others)
     ]
     return w.System(
         name=SYSTEM_NAME,
