@@ -4,7 +4,7 @@
 # pcvalve, editable, and the pinned packages of requirements.txt).
 #
 #   make demo    pack the FMUs, produce the report in target/report and the test rig's in
-#                target/report/rig
+#                target/report/rig, with the rig's SSP file in target/ssp
 #   make test    format and lint checks (Rust and Python), Rust tests, pack the FMUs, the Windows DLLs under wine,
 #                Python tests against the FMUs and the cross-check tree
 #   make fmu     build and pack target/fmu/*.fmu (linux64 and win64 binaries) and the FMI
@@ -86,6 +86,8 @@ demo: fmu
 	$(PY) -m pcvalve.report --out "$(REPORT)"
 	@echo "==> demo: the test rig (pump, accumulator, bypass and PC valve): $(PY) -m pcvalve.rig --out $(REPORT)/rig"
 	$(PY) -m pcvalve.rig --out "$(REPORT)/rig"
+	@echo "==> demo: the rig as an SSP file ($(TARGET_DIR)/ssp), its engines and ECCO: $(PY) -m pcvalve.ssp --out $(REPORT)/rig"
+	$(PY) -m pcvalve.ssp --out "$(REPORT)/rig"
 	@echo "==> demo: done; results in $(REPORT)/"
 
 # The benchmark prints its figures; they are kept in $(BENCH_OUT), not in the docs.

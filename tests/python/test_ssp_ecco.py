@@ -29,11 +29,10 @@ def test_ecco_runs_the_scenario_stably_with_adaptive_steps(comparison):
     assert d["t"][-1] >= Scenario().t_end
     steps = np.diff(d["t"])
     assert steps.min() < 0.5 * steps.max()  # adaptive
-    # Physical throughout: the node between atmosphere and the pump's relief pressure, no
-    # oscillation left at the end (the last 20 ms within 2 % of their mean, the pump ripple).
+    # Physical throughout, and it ends where the reference ends (the pump's ripple included).
     assert np.all(d["p"] > P_ATM_PA) and np.all(d["p"] < 25e6)
-    tail = d["p"][d["t"] > Scenario().t_end - 0.02]
-    assert np.abs(tail - tail.mean()).max() < 0.02 * tail.mean()
+    ref = runs["reference"]
+    assert abs(d["p"][-1] - np.interp(d["t"][-1], ref["t"], ref["p"])) < 10e3
 
 
 def test_ecco_is_as_accurate_as_a_fixed_step_with_fewer_steps(comparison):

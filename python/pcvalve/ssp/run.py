@@ -2,7 +2,8 @@
 (`target/ssp/PCFlowControlValveRig.ssp`, the full sweep), checks it against the SSP 1.0
 schemas, runs it in fmpy's SSP runner and libcosim's SSP loader against the fmpy master on a
 time-compressed sweep (`ENGINE_SWEEP`), runs the ECCO comparison (`ssp.ecco`), and writes
-`ssp_engines.md`, `ecco.md` and `ecco.csv` into the output directory. Prints the tables."""
+`ssp_engines.md`, `ecco.md` and `ecco.csv` into the output directory, and both tables into its
+rig report `report.md`. Prints the tables."""
 
 from __future__ import annotations
 
@@ -20,9 +21,10 @@ from ..rig.system import Sweep
 from . import ecco, engines, rig
 from .validate import schema_errors
 
-#: The sweep of the engine comparison: the rig's, ten times faster (the pressure lags the
-#: schedule above the precharge, which does not matter for comparing engines on one schedule).
-ENGINE_SWEEP = Sweep(t_settle=0.1, t_ramp=2.5, t_hold=0.5, t_end_hold=0.1)
+#: The sweep of the engine comparison: the rig's schedule 25 times faster (the pressure then
+#: lags the schedule above the precharge and peaks lower, which does not matter for comparing
+#: engines on one schedule; the full sweep takes fmpy's runner about 15 minutes at 20 us).
+ENGINE_SWEEP = Sweep(t_settle=0.05, t_ramp=1.0, t_hold=0.2, t_end_hold=0.05)
 #: From when on fmpy's run is compared (its zero-input first step has decayed), s.
 T_SETTLED = 5e-3
 
@@ -66,6 +68,27 @@ def engine_comparison(out: Path, plan: Sweep = ENGINE_SWEEP, h: float = rig.STEP
     return "\n".join(lines) + "\n"
 
 
+BEGIN, END = "<!-- ssp:begin -->", "<!-- ssp:end -->"
+
+
+def _into_rig_report(report: Path, engines_md: str, ecco_md: str, h_ref: float) -> None:
+    """Puts both tables into the rig's `report.md` (written by `python -m pcvalve.rig`), between
+    markers, replacing what an earlier run put there; a missing report gets only this section."""
+    section = (
+        f"{BEGIN}\n## The rig's SSP file in three engines\n\n{engines_md}\n"
+        f"## ECCO against fixed-step libcosim and the Jacobian coupling\n\n"
+        f"The coupling study's scenario, 0.2 s, reference the Jacobian coupling at "
+        f"{h_ref * 1e6:g} us.\n\n{ecco_md}{END}\n"
+    )
+    text = report.read_text() if report.is_file() else ""
+    if BEGIN in text and END in text:
+        head, rest = text.split(BEGIN, 1)
+        text = head + section + rest.split(END, 1)[1].lstrip("\n")
+    else:
+        text = text + ("\n" if text else "") + section
+    report.write_text(text)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pcvalve.ssp", description=__doc__)
     ap.add_argument("--out", type=Path, default=Path("target/report/rig"))
@@ -100,5 +123,6 @@ def main(argv: list[str] | None = None) -> int:
         for r in rows:
             wr.writerow([r.engine, r.step, r.steps, r.wall_s, r.p_rms_pa, r.energy_j, r.energy_rel])
     print(table)
+    _into_rig_report(args.out / "report.md", engines_md, table, args.h_ref)
     print(f"done in {time.perf_counter() - t0:.0f} s; tables in {args.out}")
     return 0
