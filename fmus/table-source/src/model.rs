@@ -192,6 +192,10 @@ impl Parameters {
     }
 }
 
+/// Inputs: none (the table is a function of time only).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {}
+
 /// Outputs.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Outputs {
@@ -199,18 +203,9 @@ pub struct Outputs {
     pub y: f64,
 }
 
-/// All variables of the FMU: the target of the generated value-reference accessors.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct Variables {
-    /// Parameters.
-    pub params: Parameters,
-    /// Outputs.
-    pub outputs: Outputs,
-}
-
-// Value references (`vr::...`), `Variables::start_values()` and the get/set accessors, generated
-// by `build.rs` from `modelDescription.xml`.
-include!(concat!(env!("OUT_DIR"), "/variables_access.rs"));
+// `Variables` (parameters, no inputs, the output) with the value references and accessors that
+// `build.rs` generates from `modelDescription.xml`.
+hybrid_model::fmu_variables!();
 
 /// A table that cannot be used.
 #[derive(Debug, Clone, PartialEq)]
