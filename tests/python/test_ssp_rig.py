@@ -16,7 +16,9 @@ Tolerances:
 - fmpy's runner starts every connector at 0, so its first step runs with zero inputs (the
   bypass closed, 0 Pa at the valves). The disturbance decays as the node's explicit coupling
   mode ``|z| = sqrt(h / h_limit)`` per step, 0.58 at 20 us against the 59 us limit: below 1e-6
-  after 26 steps (0.5 ms). Compared from 5 ms on, with the same 1e-5.
+  after 26 steps (0.5 ms). Compared from 5 ms on, with the same 1e-5, in the default
+  configuration, where the valve starts on its stop (where it already regulates, the spool's
+  own settling takes longer; docs/RIG.md).
 - Volume balance: in a Jacobi exchange the node integrates the flows of the step before, so
   the balance is off by at most one step's flow volume ``h (q_pump + q_u + q_bp)`` at any point,
   and never drifts; fmpy's first step adds the pump's first-step volume that no input saw.
@@ -220,7 +222,13 @@ def config_runs(ssp):
     """fmpy's SSP runner with each configuration set that differs from the default."""
     names = ("ring_uhmwpe", "ring_oring_slipper", "damper_20um", "damper_40um")
     names += ("flow_2p7Lpm", "flow_5Lpm", "flow_10Lpm")
-    return {n: engines.run_fmpy(ssp, PLAN.duration, H, config(n).file) for n in names}
+    runs = {n: engines.run_fmpy(ssp, PLAN.duration, H, config(n).file) for n in names}
+    runs["ssp"] = ssp
+    return runs
+
+
+def ssp_file(config_runs):
+    return config_runs["ssp"]
 
 
 def _loop_width(d) -> tuple[float, float]:
@@ -275,3 +283,20 @@ def test_the_ring_sets_widen_the_loop_with_their_friction(runs, config_runs):
     # A fast sweep: most of the loop is the spool's lag; friction adds to it.
     assert none_q < uhmwpe_q < oring_q and oring_q > 1.03 * none_q
     assert none_x < uhmwpe_x < oring_x and oring_x > 1.1 * none_x
+
+
+def test_libcosim_applies_a_configuration_set(config_runs):
+    """libcosim reads only the bound sets; `engines.run_libcosim` sets another configuration's
+    values as initial values on top. It then runs as the fmpy master with that configuration
+    (to the end of the hold at the peak)."""
+    t_end = PLAN.falling_from
+    ssp = ssp_file(config_runs)
+    cfg = config("flow_5Lpm")
+    lc = engines.run_libcosim(ssp, t_end, H, cfg.file)
+    master = engines.run_master(rig.read_parameter_set(ssp, cfg.file), cfg, t_end, H)
+    ref = {k: v[1:] for k, v in master.data.items()}
+    for signal in ("p", "q_u", "q_d"):
+        diff = np.abs(lc[signal] - ref[signal]).max() / np.abs(ref[signal]).max()
+        assert diff < TOLERANCE, (signal, diff)
+    hold = lc["t"] > PLAN.rising_until
+    assert abs(np.mean(lpm(lc["q_d"][hold])) / 5.0 - 1) < 0.02
