@@ -24,7 +24,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="PCFlowControlValve"
-  guid="{ecefcae2-966c-83ec-9d56-93e00f9c7bff}"
+  guid="{08e70446-5232-8f0b-9be6-d1c7fc241eab}"
   description="Water-hydraulic two-way pressure-compensated flow control valve: a compensator (PC) valve with two serial throttles, a flow-force compensation ring and a viscous damper, upstream of a needle metering orifice (Suzuki and Urata, Section 3, Eq. 1-14)"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -637,82 +637,86 @@
   </ModelVariables>
 
   <ModelStructure>
-    <!-- dependencies: the inputs an output depends on directly at a fixed valve state
-         (1 p_u, 2 p_d, 3 h_c); "" = none, the output follows the inputs only through the states. -->
+    <!-- dependencies: the knowns each unknown depends on, by ScalarVariable index. In
+         continuous time: the inputs 1 p_u, 2 p_d, 3 h_c and the states 6 x, 7 v, 72 psi_m,
+         73 psi_c, 74 psi_p, 23 vol_u, 24 vol_d, 75 vol_work. In initialization (init.steady
+         solves for the steady state): the inputs and the parameters 27 to 71 that change the
+         initial values; the spool starts at rest, so v, the volume integrals and the
+         derivatives that are zero at rest depend on none. Each list is the union over the
+         modes (moving, on either stop, stuck; the printed Eq. 9 and 14; water from the
+         temperature); tests/fmu_model_exchange.rs detects the lists by perturbing each known
+         through the C API and requires exactly these. -->
     <Outputs>
-      <Unknown index="4" dependencies="2 3" dependenciesKind="dependent dependent"/> <!-- q_d -->
-      <Unknown index="5" dependencies="1" dependenciesKind="dependent"/> <!-- q_u -->
-      <Unknown index="6" dependencies=""/> <!-- x -->
+      <Unknown index="4" dependencies="2 3 7 73 74" dependenciesKind="dependent dependent dependent dependent dependent"/> <!-- q_d -->
+      <Unknown index="5" dependencies="1 6 7 72" dependenciesKind="dependent dependent dependent dependent"/> <!-- q_u -->
+      <Unknown index="6" dependencies="6" dependenciesKind="dependent"/> <!-- x -->
+      <Unknown index="7" dependencies="7" dependenciesKind="dependent"/> <!-- v -->
+      <Unknown index="8" dependencies="72" dependenciesKind="dependent"/> <!-- p_m -->
+      <Unknown index="9" dependencies="73" dependenciesKind="dependent"/> <!-- p_c -->
+      <Unknown index="10" dependencies="74" dependenciesKind="dependent"/> <!-- p_p -->
+      <Unknown index="11" dependencies="2 73" dependenciesKind="constant dependent"/> <!-- dp_c -->
+      <Unknown index="12" dependencies="1 72 73" dependenciesKind="dependent dependent dependent"/> <!-- r_m -->
+      <Unknown index="13" dependencies="1 72" dependenciesKind="dependent dependent"/> <!-- sigma_1 -->
+      <Unknown index="14" dependencies="72 73" dependenciesKind="dependent dependent"/> <!-- sigma_2 -->
+      <Unknown index="15" dependencies="2 73" dependenciesKind="dependent dependent"/> <!-- sigma_c -->
+      <Unknown index="16" dependencies="1 6 72" dependenciesKind="dependent dependent dependent"/> <!-- q_1 -->
+      <Unknown index="17" dependencies="6 72 73" dependenciesKind="dependent dependent dependent"/> <!-- q_2 -->
+      <Unknown index="18" dependencies="2 3 73" dependenciesKind="dependent dependent dependent"/> <!-- q_c -->
+      <Unknown index="19" dependencies="73 74" dependenciesKind="dependent dependent"/> <!-- q_t -->
+      <Unknown index="20" dependencies="2 74" dependenciesKind="fixed dependent"/> <!-- q_p -->
+      <Unknown index="21" dependencies="1 2 6 72 73" dependenciesKind="dependent dependent dependent dependent dependent"/> <!-- F_s -->
+      <Unknown index="22" dependencies="7" dependenciesKind="dependent"/> <!-- F_d -->
+      <Unknown index="23" dependencies="23" dependenciesKind="dependent"/> <!-- vol_u -->
+      <Unknown index="24" dependencies="24" dependenciesKind="dependent"/> <!-- vol_d -->
+      <Unknown index="25" dependencies="6 72 73 74 75" dependenciesKind="dependent dependent dependent dependent dependent"/> <!-- vol_stored -->
+      <Unknown index="26" dependencies=""/> <!-- contact -->
+    </Outputs>
+    <Derivatives>
+      <Unknown index="76" dependencies="7"/> <!-- der(x) -->
+      <Unknown index="77" dependencies="1 2 6 7 73 74"/> <!-- der(v) -->
+      <Unknown index="78" dependencies="1 6 72 73"/> <!-- der(psi_m) -->
+      <Unknown index="79" dependencies="2 3 6 7 72 73 74"/> <!-- der(psi_c) -->
+      <Unknown index="80" dependencies="2 6 7 73 74"/> <!-- der(psi_p) -->
+      <Unknown index="81" dependencies="1 6 7 72"/> <!-- der(vol_u) -->
+      <Unknown index="82" dependencies="2 3 7 73 74"/> <!-- der(vol_d) -->
+      <Unknown index="83" dependencies="7"/> <!-- der(vol_work) -->
+    </Derivatives>
+    <InitialUnknowns>
+      <Unknown index="4" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_d -->
+      <Unknown index="5" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_u -->
+      <Unknown index="6" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- x -->
       <Unknown index="7" dependencies=""/> <!-- v -->
-      <Unknown index="8" dependencies=""/> <!-- p_m -->
-      <Unknown index="9" dependencies=""/> <!-- p_c -->
-      <Unknown index="10" dependencies=""/> <!-- p_p -->
-      <Unknown index="11" dependencies="2" dependenciesKind="constant"/> <!-- dp_c -->
-      <Unknown index="12" dependencies="1" dependenciesKind="dependent"/> <!-- r_m -->
-      <Unknown index="13" dependencies="1" dependenciesKind="dependent"/> <!-- sigma_1 -->
-      <Unknown index="14" dependencies=""/> <!-- sigma_2 -->
-      <Unknown index="15" dependencies="2" dependenciesKind="dependent"/> <!-- sigma_c -->
-      <Unknown index="16" dependencies="1" dependenciesKind="dependent"/> <!-- q_1 -->
-      <Unknown index="17" dependencies=""/> <!-- q_2 -->
-      <Unknown index="18" dependencies="2 3" dependenciesKind="dependent dependent"/> <!-- q_c -->
-      <Unknown index="19" dependencies=""/> <!-- q_t -->
-      <Unknown index="20" dependencies="2" dependenciesKind="fixed"/> <!-- q_p -->
-      <Unknown index="21" dependencies="1 2" dependenciesKind="dependent dependent"/> <!-- F_s -->
-      <Unknown index="22" dependencies="1" dependenciesKind="dependent"/> <!-- F_d -->
+      <Unknown index="8" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- p_m -->
+      <Unknown index="9" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- p_c -->
+      <Unknown index="10" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- p_p -->
+      <Unknown index="11" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- dp_c -->
+      <Unknown index="12" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- r_m -->
+      <Unknown index="13" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 60 64 65 68 69 70 71"/> <!-- sigma_1 -->
+      <Unknown index="14" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 60 64 65 68 69 70 71"/> <!-- sigma_2 -->
+      <Unknown index="15" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 60 64 65 68 69 70 71"/> <!-- sigma_c -->
+      <Unknown index="16" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_1 -->
+      <Unknown index="17" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_2 -->
+      <Unknown index="18" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_c -->
+      <Unknown index="19" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_t -->
+      <Unknown index="20" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_p -->
+      <Unknown index="21" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- F_s -->
+      <Unknown index="22" dependencies=""/> <!-- F_d -->
       <Unknown index="23" dependencies=""/> <!-- vol_u -->
       <Unknown index="24" dependencies=""/> <!-- vol_d -->
       <Unknown index="25" dependencies=""/> <!-- vol_stored -->
       <Unknown index="26" dependencies=""/> <!-- contact -->
-    </Outputs>
-    <!-- Every output is calculated during initialization (init.steady solves for the steady
-         state); its dependencies are omitted, i.e. all inputs and parameters. -->
-    <!-- The state derivatives depend on every state and input (dependencies omitted). -->
-    <Derivatives>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-    </Derivatives>
-    <InitialUnknowns>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
-      <Unknown index="15"/>
-      <Unknown index="16"/>
-      <Unknown index="17"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
+      <Unknown index="72" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- psi_m -->
+      <Unknown index="73" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- psi_c -->
+      <Unknown index="74" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- psi_p -->
+      <Unknown index="75" dependencies=""/> <!-- vol_work -->
+      <Unknown index="76" dependencies=""/> <!-- der(x) -->
+      <Unknown index="77" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 36 37 39 40 41 44 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- der(v) -->
+      <Unknown index="78" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 38 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 59 64 65 68 69 70 71"/> <!-- der(psi_m) -->
+      <Unknown index="79" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 55 56 57 58 59 64 65 68 69 70 71"/> <!-- der(psi_c) -->
+      <Unknown index="80" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 52 53 54 56 57 58 59 64 65 68 69 70 71"/> <!-- der(psi_p) -->
+      <Unknown index="81" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- der(vol_u) -->
+      <Unknown index="82" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- der(vol_d) -->
+      <Unknown index="83" dependencies=""/> <!-- der(vol_work) -->
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

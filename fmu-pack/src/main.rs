@@ -143,9 +143,14 @@ fn run(args: &Args) -> Result<(), String> {
     if selected.is_empty() {
         return Err(format!("no FMU matches {:?}", args.only));
     }
-    let tool_version = fmi2_build::load(&model_description(&ws, &FMUS[0]))?
-        .version
-        .unwrap_or_else(|| "0".to_owned());
+    // The valve's version names the packing tool; update-guid must not need a current guid.
+    let tool_version = if args.command == Command::UpdateGuid {
+        String::new()
+    } else {
+        fmi2_build::load(&model_description(&ws, &FMUS[0]))?
+            .version
+            .unwrap_or_else(|| "0".to_owned())
+    };
     let mut first_pack = true;
     for spec in selected {
         match args.command {

@@ -19,7 +19,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Accumulator"
-  guid="{d4c294ee-cab5-8772-9a26-1b42831dc437}"
+  guid="{5fecc795-9340-8a32-b0a7-9e09318d0f44}"
   description="Pressure node of the paper's test rig (Section 4.1, Fig. 7): the line between pump, bypass and test valve with the pump's gas-charged accumulator; compressible line volume plus polytropic gas above the precharge pressure, optionally with a linearly implicit outflow"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -233,30 +233,34 @@
   </ModelVariables>
 
   <ModelStructure>
-    <!-- Every output follows the inputs only through the state. -->
+    <!-- dependencies: the knowns each unknown depends on, by ScalarVariable index. In
+         continuous time: the inputs 1 q_in, 2 q_out1, 3 q_out2 (4 dq_dp only shapes the
+         Co-Simulation step) and the states 7 vol_in, 18 S. In initialization: the inputs and
+         the parameters 11 to 16. The union over the modes (gas compressed, below the
+         precharge); tests/model_exchange.rs detects them by perturbing each known through
+         the C API and requires exactly these lists. -->
     <Outputs>
-      <Unknown index="5" dependencies=""/> <!-- p -->
+      <Unknown index="5" dependencies="18" dependenciesKind="dependent"/> <!-- p -->
+      <Unknown index="6" dependencies="18" dependenciesKind="dependent"/> <!-- vol_stored -->
+      <Unknown index="7" dependencies="7" dependenciesKind="dependent"/> <!-- vol_in -->
+      <Unknown index="8" dependencies="7 18" dependenciesKind="dependent dependent"/> <!-- vol_out -->
+      <Unknown index="9" dependencies="18" dependenciesKind="dependent"/> <!-- V_gas -->
+      <Unknown index="10" dependencies="18" dependenciesKind="dependent"/> <!-- C -->
+    </Outputs>
+    <Derivatives>
+      <Unknown index="19" dependencies="1 2 3"/> <!-- der(S) -->
+      <Unknown index="20" dependencies="1"/> <!-- der(vol_in) -->
+    </Derivatives>
+    <InitialUnknowns>
+      <Unknown index="5" dependencies="11 15 16"/> <!-- p -->
       <Unknown index="6" dependencies=""/> <!-- vol_stored -->
       <Unknown index="7" dependencies=""/> <!-- vol_in -->
       <Unknown index="8" dependencies=""/> <!-- vol_out -->
-      <Unknown index="9" dependencies=""/> <!-- V_gas -->
-      <Unknown index="10" dependencies=""/> <!-- C -->
-    </Outputs>
-    <!-- The derivatives depend on every input and the state (dependencies omitted). -->
-    <Derivatives>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-    </Derivatives>
-    <InitialUnknowns>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
+      <Unknown index="9" dependencies="11 12 13 16"/> <!-- V_gas -->
+      <Unknown index="10" dependencies="11 12 13 14 15 16"/> <!-- C -->
+      <Unknown index="18" dependencies="11 12 13 14 15 16"/> <!-- S -->
+      <Unknown index="19" dependencies="1 2 3"/> <!-- der(S) -->
+      <Unknown index="20" dependencies="1"/> <!-- der(vol_in) -->
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

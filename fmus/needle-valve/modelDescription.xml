@@ -17,7 +17,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="NeedleValve"
-  guid="{ca9628ad-c9a6-812d-bb7f-88b64b292dfc}"
+  guid="{fef4486b-d569-8812-824a-953ca92d3164}"
   description="Manually set needle valve (the bypass of the paper's test rig, Section 4.1, Fig. 7): turbulent orifice flow through an open area proportional to the opening, with a regularised signed square root"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -183,21 +183,24 @@
   </ModelVariables>
 
   <ModelStructure>
-    <!-- dependencies: inputs 1 p_u, 2 p_d, 3 opening; "" = through the state only. -->
+    <!-- dependencies: the knowns each unknown depends on, by ScalarVariable index. In
+         continuous time: inputs 1 p_u, 2 p_d, 3 opening and the state 5 vol. In
+         initialization: the inputs and the parameters 7 orifice.d, 8 orifice.c_d,
+         9 orifice.dp_cubic, 10 fluid.rho. tests/model_exchange.rs detects them by perturbing
+         each known through the C API and requires exactly these lists. -->
     <Outputs>
       <Unknown index="4" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/> <!-- q -->
-      <Unknown index="5" dependencies=""/> <!-- vol -->
+      <Unknown index="5" dependencies="5" dependenciesKind="dependent"/> <!-- vol -->
       <Unknown index="6" dependencies="3" dependenciesKind="dependent"/> <!-- A -->
     </Outputs>
-    <!-- The derivative depends on every input (dependencies omitted). -->
     <Derivatives>
-      <Unknown index="11"/>
+      <Unknown index="11" dependencies="1 2 3"/> <!-- der(vol) = q -->
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="11"/>
+      <Unknown index="4" dependencies="1 2 3 7 8 9 10"/> <!-- q -->
+      <Unknown index="5" dependencies=""/> <!-- vol starts at 0 -->
+      <Unknown index="6" dependencies="3 7"/> <!-- A -->
+      <Unknown index="11" dependencies="1 2 3 7 8 9 10"/> <!-- der(vol) -->
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

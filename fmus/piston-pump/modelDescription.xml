@@ -18,7 +18,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="PistonPump"
-  guid="{5e8aa8d1-dfad-891a-8636-f56973fb075f}"
+  guid="{cc2f45da-b0f6-823c-8922-50870e58cfea}"
   description="Three-throw piston pump of the test rig (paper Section 4.1, Fig. 7: rated 21 MPa, 20 L/min): displacement flow with the ripple of three pistons at 120 degrees, leakage proportional to pressure, optional relief valve"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -239,31 +239,34 @@
   </ModelVariables>
 
   <ModelStructure>
-    <!-- dependencies: inputs 1 p, 2 n; "" = through the state only. -->
+    <!-- dependencies: the knowns each unknown depends on, by ScalarVariable index. In
+         continuous time: the inputs 1 p, 2 n and the states 4 vol, 5 theta. In
+         initialization: the inputs and the parameters 9 to 17. The union over the modes
+         (relief valve closed, open, absent); tests/model_exchange.rs detects them by
+         perturbing each known through the C API and requires exactly these lists. -->
     <Outputs>
-      <Unknown index="3" dependencies="1 2" dependenciesKind="dependent dependent"/> <!-- q -->
-      <Unknown index="4" dependencies=""/> <!-- vol -->
-      <Unknown index="5" dependencies=""/> <!-- theta -->
-      <Unknown index="6" dependencies="2" dependenciesKind="dependent"/> <!-- q_disp -->
+      <Unknown index="3" dependencies="1 2 5" dependenciesKind="dependent dependent dependent"/> <!-- q -->
+      <Unknown index="4" dependencies="4" dependenciesKind="dependent"/> <!-- vol -->
+      <Unknown index="5" dependencies="5" dependenciesKind="dependent"/> <!-- theta -->
+      <Unknown index="6" dependencies="2 5" dependenciesKind="dependent dependent"/> <!-- q_disp -->
       <Unknown index="7" dependencies="1" dependenciesKind="dependent"/> <!-- q_leak -->
       <Unknown index="8" dependencies="1" dependenciesKind="dependent"/> <!-- q_relief -->
     </Outputs>
-    <!-- The derivatives depend on every input and state (dependencies omitted). -->
     <Derivatives>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
+      <Unknown index="20" dependencies="2"/> <!-- der(theta) -->
+      <Unknown index="21" dependencies="1 2 5"/> <!-- der(vol) -->
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="3"/>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
+      <Unknown index="3" dependencies="1 2 9 10 11 12 13 14 15 16 17"/> <!-- q -->
+      <Unknown index="4" dependencies=""/> <!-- vol -->
+      <Unknown index="5" dependencies="17"/> <!-- theta -->
+      <Unknown index="6" dependencies="2 9 10 12 17"/> <!-- q_disp -->
+      <Unknown index="7" dependencies="1 9 11 12 13"/> <!-- q_leak -->
+      <Unknown index="8" dependencies="1 13 14 15 16"/> <!-- q_relief -->
+      <Unknown index="18" dependencies="9 10 12"/> <!-- V_disp -->
+      <Unknown index="19" dependencies="9 11 12"/> <!-- k_leak -->
+      <Unknown index="20" dependencies="2"/> <!-- der(theta) -->
+      <Unknown index="21" dependencies="1 2 9 10 11 12 13 14 15 16 17"/> <!-- der(vol) -->
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,0 +1,764 @@
+//! Model Exchange through the C API of any FMU of the workspace, as an importer drives it:
+//! the library loaded with `dlopen`, an instance of type `fmi2ModelExchange`, and the
+//! variables, states and `<ModelStructure>` read from the FMU's own `modelDescription.xml`
+//! (through `fmi2_build`, never a hand-made list). The valve's `tests/fmu_model_exchange.rs`
+//! and each rig FMU's `tests/model_exchange.rs` include this file (`#[path]`) and call its
+//! checks with their own [`Subject`]:
+//!
+//! * [`declared_structure_covers_the_detected_sparsity`]: every state and input is perturbed
+//!   at every operating point, and every derivative or output that moves must be declared as
+//!   depending on it (`<Derivatives>`, `<Outputs>`); every parameter and input is perturbed
+//!   before initialization, and every initial unknown that moves must be declared as depending
+//!   on it (`<InitialUnknowns>`). The declared lists are the union over the points, which
+//!   cover the model's modes: a declared dependency that no point shows fails too, so the
+//!   lists cannot grow beyond what the model does;
+//! * [`directional_derivatives_match_central_differences`]: `fmi2GetDirectionalDerivative`
+//!   of every derivative and output along every state and input against central differences
+//!   through `fmi2SetContinuousStates`, `fmi2SetReal`, `fmi2GetDerivatives` and `fmi2GetReal`;
+//! * [`bad_calls_are_refused_and_the_instance_recovers`]: wrong `nx`/`ni`, NULL arrays, NaN
+//!   states and time, time going back, `fmi2SetContinuousStates` outside continuousTimeMode,
+//!   variables set in the wrong mode, and functions of the other interface type each give
+//!   `fmi2Error` with a message naming the function, and the instance reproduces a reference
+//!   run after `fmi2Reset` and after restoring an FMU state;
+//! * [`serialized_states_round_trip_in_continuous_time_mode`]: an FMU state serialized in
+//!   continuousTimeMode, deserialized and restored into a second instance, gives the same
+//!   states, derivatives, event indicators and outputs bit for bit, and the same continuation;
+//! * [`random_call_sequences_follow_the_state_machine`]: seeded random sequences of legal and
+//!   illegal Model Exchange calls, each status against the state machine of FMI 2.0 section
+//!   3.2.3 (as the layer's `machine.rs` documents it), recovery by `fmi2Reset` checked
+//!   against the reference run.
+#![allow(dead_code)]
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::ffi::{CString, c_char};
+use std::ptr::{null, null_mut};
+
+use fmi2_build::{Causality, Initial, ModelDescription, VarType, Variability, Variable};
+use fmi2_cs::sys;
+use fmi2_cs::testing::{LoadedFmu, Recorder, callbacks};
+
+/// `fmi2OK`.
+pub const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
+/// `fmi2Error`.
+pub const ERROR: sys::fmi2Status = sys::fmi2Status_fmi2Error;
+
+/// A start value of a variable, set before `fmi2SetupExperiment`.
+#[derive(Debug, Clone, Copy)]
+pub enum Start {
+    /// Real.
+    Real(f64),
+    /// Integer (or enumeration).
+    Integer(i32),
+    /// Boolean.
+    Boolean(bool),
+}
+
+/// An operating point: the start values an instance is initialized with, and the mode that
+/// initialization (a steady state, or the model's own start) gives it.
+#[derive(Debug, Clone)]
+pub struct Point {
+    /// What the point is (shown in failure messages).
+    pub label: &'static str,
+    /// Start values by variable name.
+    pub starts: Vec<(&'static str, Start)>,
+}
+
+/// The FMU under test.
+pub struct Subject<'a> {
+    /// The loaded library.
+    pub fmu: &'a LoadedFmu,
+    /// Its model description.
+    pub md: &'a ModelDescription,
+    /// Operating points that together reach every mode whose equations differ.
+    pub points: Vec<Point>,
+}
+
+/// The library at `library` and the `modelDescription.xml` of `manifest_dir`, loaded once per
+/// test process.
+pub fn load(
+    library: &std::path::Path,
+    manifest_dir: &str,
+) -> &'static (LoadedFmu, ModelDescription) {
+    static LOADED: std::sync::OnceLock<(LoadedFmu, ModelDescription)> = std::sync::OnceLock::new();
+    LOADED.get_or_init(|| {
+        let xml = std::path::Path::new(manifest_dir).join("modelDescription.xml");
+        (
+            LoadedFmu::load(library).expect("the library loads and resolves all functions"),
+            fmi2_build::load(&xml).expect("modelDescription.xml loads"),
+        )
+    })
+}
+
+/// `fmi2EventInfo` as read back.
+#[derive(Debug, Clone, Copy)]
+pub struct Info {
+    /// `newDiscreteStatesNeeded`.
+    pub again: bool,
+    /// `valuesOfContinuousStatesChanged`.
+    pub states_changed: bool,
+}
+
+/// One Model Exchange instance with its logger; freed on drop.
+pub struct Me<'a> {
+    /// The library.
+    pub fmu: &'a LoadedFmu,
+    /// The component.
+    pub c: sys::fmi2Component,
+    /// What it logged.
+    pub rec: Box<Recorder>,
+    _cb: Box<sys::fmi2CallbackFunctions>,
+    /// Number of continuous states.
+    pub nx: usize,
+    /// Number of event indicators.
+    pub nz: usize,
+}
+
+impl<'a> Me<'a> {
+    /// `fmi2Instantiate(fmi2ModelExchange)` with the description's GUID, logging on.
+    pub fn new(s: &Subject<'a>) -> Self {
+        Self::of_type(s, sys::fmi2Type_fmi2ModelExchange).expect("fmi2Instantiate succeeds")
+    }
+
+    /// An instance of type `ty`; `None` if `fmi2Instantiate` returned NULL.
+    pub fn of_type(s: &Subject<'a>, ty: sys::fmi2Type) -> Option<Self> {
+        let rec = Box::new(Recorder::default());
+        let cb = callbacks(Some(&rec));
+        let name = CString::new("me-test").unwrap();
+        let guid = CString::new(s.md.guid.as_str()).unwrap();
+        // SAFETY: valid strings and callbacks that outlive the instance (kept in the struct).
+        let c = unsafe {
+            (s.fmu.fmi2Instantiate)(name.as_ptr(), ty, guid.as_ptr(), null(), &*cb, 0, 1)
+        };
+        (!c.is_null()).then(|| Me {
+            fmu: s.fmu,
+            c,
+            rec,
+            _cb: cb,
+            nx: s.md.states().len(),
+            nz: s.md.number_of_event_indicators,
+        })
+    }
+
+    /// The error messages logged since the last call, joined.
+    pub fn log(&self) -> String {
+        self.rec
+            .take()
+            .into_iter()
+            .map(|r| r.message)
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+
+    /// Sets a start value by name (panics unless OK).
+    pub fn start(&self, md: &ModelDescription, name: &str, value: Start) {
+        let v = md
+            .variable(name)
+            .unwrap_or_else(|| panic!("no variable {name}"));
+        // SAFETY: a live instance, one value.
+        let st = unsafe {
+            match value {
+                Start::Real(x) => (self.fmu.fmi2SetReal)(self.c, &v.vr, 1, &x),
+                Start::Integer(i) => (self.fmu.fmi2SetInteger)(self.c, &v.vr, 1, &i),
+                Start::Boolean(b) => {
+                    let b = sys::fmi2Boolean::from(b);
+                    (self.fmu.fmi2SetBoolean)(self.c, &v.vr, 1, &b)
+                }
+            }
+        };
+        assert_eq!(st, OK, "setting {name} = {value:?}: {}", self.log());
+    }
+
+    /// `fmi2SetupExperiment(start 0)` and `fmi2EnterInitializationMode`.
+    pub fn enter(&self) {
+        // SAFETY: a live instance.
+        unsafe {
+            assert_eq!(
+                (self.fmu.fmi2SetupExperiment)(self.c, 0, 0.0, 0.0, 0, 0.0),
+                OK
+            );
+            assert_eq!(
+                (self.fmu.fmi2EnterInitializationMode)(self.c),
+                OK,
+                "{}",
+                self.log()
+            );
+        }
+    }
+
+    /// `fmi2ExitInitializationMode`.
+    pub fn exit(&self) -> sys::fmi2Status {
+        // SAFETY: a live instance.
+        unsafe { (self.fmu.fmi2ExitInitializationMode)(self.c) }
+    }
+
+    /// `fmi2NewDiscreteStates`.
+    pub fn new_discrete_states(&self) -> (sys::fmi2Status, Info) {
+        let mut e = sys::fmi2EventInfo {
+            newDiscreteStatesNeeded: 0,
+            terminateSimulation: 0,
+            nominalsOfContinuousStatesChanged: 0,
+            valuesOfContinuousStatesChanged: 0,
+            nextEventTimeDefined: 0,
+            nextEventTime: 0.0,
+        };
+        // SAFETY: a live instance and a writable event info.
+        let st = unsafe { (self.fmu.fmi2NewDiscreteStates)(self.c, &mut e) };
+        (
+            st,
+            Info {
+                again: e.newDiscreteStatesNeeded != 0,
+                states_changed: e.valuesOfContinuousStatesChanged != 0,
+            },
+        )
+    }
+
+    /// Event iteration until no new discrete states are needed (panics after 20).
+    pub fn iterate(&self) {
+        for _ in 0..20 {
+            let (st, info) = self.new_discrete_states();
+            assert_eq!(st, OK, "fmi2NewDiscreteStates: {}", self.log());
+            if !info.again {
+                return;
+            }
+        }
+        panic!("event iteration does not converge");
+    }
+
+    /// `fmi2EnterContinuousTimeMode`.
+    pub fn enter_ct(&self) -> sys::fmi2Status {
+        // SAFETY: a live instance.
+        unsafe { (self.fmu.fmi2EnterContinuousTimeMode)(self.c) }
+    }
+
+    /// `fmi2EnterEventMode`.
+    pub fn enter_event(&self) -> sys::fmi2Status {
+        // SAFETY: a live instance.
+        unsafe { (self.fmu.fmi2EnterEventMode)(self.c) }
+    }
+
+    /// `fmi2CompletedIntegratorStep(noSetFMUStatePriorToCurrentPoint = true)`.
+    pub fn completed(&self) -> sys::fmi2Status {
+        let (mut enter, mut term) = (0, 0);
+        // SAFETY: a live instance and two writable flags.
+        unsafe { (self.fmu.fmi2CompletedIntegratorStep)(self.c, 1, &mut enter, &mut term) }
+    }
+
+    /// `fmi2SetTime`.
+    pub fn set_time(&self, t: f64) -> sys::fmi2Status {
+        // SAFETY: a live instance.
+        unsafe { (self.fmu.fmi2SetTime)(self.c, t) }
+    }
+
+    /// `fmi2SetContinuousStates`.
+    pub fn set_x(&self, x: &[f64]) -> sys::fmi2Status {
+        // SAFETY: a live instance, `x.len()` readable values.
+        unsafe { (self.fmu.fmi2SetContinuousStates)(self.c, x.as_ptr(), x.len()) }
+    }
+
+    /// `fmi2GetContinuousStates` (panics unless OK).
+    pub fn x(&self) -> Vec<f64> {
+        let mut x = vec![f64::NAN; self.nx];
+        // SAFETY: a live instance, `nx` writable values.
+        let st = unsafe { (self.fmu.fmi2GetContinuousStates)(self.c, x.as_mut_ptr(), self.nx) };
+        assert_eq!(st, OK, "fmi2GetContinuousStates: {}", self.log());
+        x
+    }
+
+    /// `fmi2GetDerivatives` (panics unless OK).
+    pub fn dx(&self) -> Vec<f64> {
+        let mut d = vec![f64::NAN; self.nx];
+        // SAFETY: a live instance, `nx` writable values.
+        let st = unsafe { (self.fmu.fmi2GetDerivatives)(self.c, d.as_mut_ptr(), self.nx) };
+        assert_eq!(st, OK, "fmi2GetDerivatives: {}", self.log());
+        d
+    }
+
+    /// `fmi2GetEventIndicators` (panics unless OK).
+    pub fn z(&self) -> Vec<f64> {
+        let mut z = vec![f64::NAN; self.nz];
+        // SAFETY: a live instance, `nz` writable values.
+        let st = unsafe { (self.fmu.fmi2GetEventIndicators)(self.c, z.as_mut_ptr(), self.nz) };
+        assert_eq!(st, OK, "fmi2GetEventIndicators: {}", self.log());
+        z
+    }
+
+    /// `fmi2GetNominalsOfContinuousStates` (panics unless OK).
+    pub fn nominals(&self) -> Vec<f64> {
+        let mut n = vec![f64::NAN; self.nx];
+        // SAFETY: a live instance, `nx` writable values.
+        let st = unsafe {
+            (self.fmu.fmi2GetNominalsOfContinuousStates)(self.c, n.as_mut_ptr(), self.nx)
+        };
+        assert_eq!(st, OK, "fmi2GetNominalsOfContinuousStates: {}", self.log());
+        n
+    }
+
+    /// `fmi2SetReal` of one variable.
+    pub fn set_real(&self, vr: u32, x: f64) -> sys::fmi2Status {
+        // SAFETY: a live instance, one value.
+        unsafe { (self.fmu.fmi2SetReal)(self.c, &vr, 1, &x) }
+    }
+
+    /// `fmi2GetReal` of several variables (panics unless OK).
+    pub fn reals(&self, vrs: &[u32]) -> Vec<f64> {
+        let mut v = vec![f64::NAN; vrs.len()];
+        // SAFETY: a live instance, as many values as references.
+        let st = unsafe { (self.fmu.fmi2GetReal)(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) };
+        assert_eq!(st, OK, "fmi2GetReal: {}", self.log());
+        v
+    }
+
+    /// `fmi2GetDirectionalDerivative`.
+    pub fn directional(
+        &self,
+        unknowns: &[u32],
+        known: u32,
+        seed: f64,
+    ) -> (sys::fmi2Status, Vec<f64>) {
+        let mut out = vec![f64::NAN; unknowns.len()];
+        // SAFETY: a live instance; arrays of the lengths given.
+        let st = unsafe {
+            (self.fmu.fmi2GetDirectionalDerivative)(
+                self.c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                &known,
+                1,
+                &seed,
+                out.as_mut_ptr(),
+            )
+        };
+        (st, out)
+    }
+
+    /// `fmi2GetFMUstate` (panics unless OK).
+    pub fn get_state(&self) -> sys::fmi2FMUstate {
+        let mut s: sys::fmi2FMUstate = null_mut();
+        // SAFETY: a live instance; the state is freed by the caller.
+        let st = unsafe { (self.fmu.fmi2GetFMUstate)(self.c, &mut s) };
+        assert_eq!(st, OK, "fmi2GetFMUstate: {}", self.log());
+        s
+    }
+
+    /// `fmi2SetFMUstate`.
+    pub fn set_state(&self, s: sys::fmi2FMUstate) -> sys::fmi2Status {
+        // SAFETY: a live instance and a state of this library.
+        unsafe { (self.fmu.fmi2SetFMUstate)(self.c, s) }
+    }
+
+    /// `fmi2FreeFMUstate`.
+    pub fn free_state(&self, mut s: sys::fmi2FMUstate) {
+        // SAFETY: a state of this instance, freed once.
+        assert_eq!(unsafe { (self.fmu.fmi2FreeFMUstate)(self.c, &mut s) }, OK);
+    }
+
+    /// `fmi2SerializedFMUstateSize` and `fmi2SerializeFMUstate` (panics unless OK).
+    pub fn serialize(&self, s: sys::fmi2FMUstate) -> Vec<u8> {
+        let mut n = 0usize;
+        // SAFETY: a live instance and a state of it; a buffer of the size it asked for.
+        unsafe {
+            assert_eq!((self.fmu.fmi2SerializedFMUstateSize)(self.c, s, &mut n), OK);
+            let mut bytes = vec![0u8; n];
+            let st =
+                (self.fmu.fmi2SerializeFMUstate)(self.c, s, bytes.as_mut_ptr() as *mut c_char, n);
+            assert_eq!(st, OK, "fmi2SerializeFMUstate: {}", self.log());
+            bytes
+        }
+    }
+
+    /// `fmi2DeSerializeFMUstate`.
+    pub fn deserialize(&self, bytes: &[u8]) -> (sys::fmi2Status, sys::fmi2FMUstate) {
+        let mut s: sys::fmi2FMUstate = null_mut();
+        // SAFETY: a live instance, `bytes.len()` readable bytes.
+        let st = unsafe {
+            (self.fmu.fmi2DeSerializeFMUstate)(
+                self.c,
+                bytes.as_ptr() as *const c_char,
+                bytes.len(),
+                &mut s,
+            )
+        };
+        (st, s)
+    }
+
+    /// `fmi2Reset`.
+    pub fn reset(&self) -> sys::fmi2Status {
+        // SAFETY: a live instance.
+        unsafe { (self.fmu.fmi2Reset)(self.c) }
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&self) -> sys::fmi2Status {
+        // SAFETY: a live instance.
+        unsafe { (self.fmu.fmi2Terminate)(self.c) }
+    }
+}
+
+impl Drop for Me<'_> {
+    fn drop(&mut self) {
+        // SAFETY: the instance is live and freed once.
+        unsafe { (self.fmu.fmi2FreeInstance)(self.c) };
+    }
+}
+
+/// The description's facts the checks use, by role.
+pub struct Roles<'a> {
+    /// The continuous states, in the order of `<Derivatives>`, with their 1-based indices.
+    pub states: Vec<(usize, &'a Variable)>,
+    /// The derivatives, in the same order, with their indices.
+    pub derivatives: Vec<(usize, &'a Variable)>,
+    /// The continuous Real inputs, with their indices.
+    pub inputs: Vec<(usize, &'a Variable)>,
+    /// The continuous Real outputs, with their indices.
+    pub outputs: Vec<(usize, &'a Variable)>,
+    /// The knowns of initialization: inputs and parameters with `initial = exact`.
+    pub init_knowns: Vec<(usize, &'a Variable)>,
+    /// The initial unknowns that are Real, with their indices.
+    pub init_unknowns: Vec<(usize, &'a Variable)>,
+}
+
+fn index_of(md: &ModelDescription, v: &Variable) -> usize {
+    md.variables.iter().position(|w| w.name == v.name).unwrap() + 1
+}
+
+/// Sorts the description's variables into the roles of `<ModelStructure>`.
+pub fn roles(md: &ModelDescription) -> Roles<'_> {
+    let with_index = |v: &'_ Variable| (index_of(md, v), md.variable(&v.name).unwrap());
+    let states = md.states();
+    let outputs = md
+        .variables
+        .iter()
+        .filter(|v| {
+            v.causality == Causality::Output
+                && v.ty == VarType::Real
+                && v.variability == Variability::Continuous
+        })
+        .map(with_index)
+        .collect();
+    let inputs = md
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Input && v.ty == VarType::Real)
+        .map(with_index)
+        .collect();
+    let init_knowns = md
+        .variables
+        .iter()
+        .filter(|v| {
+            v.causality == Causality::Input
+                || (v.causality == Causality::Parameter && v.initial != Some(Initial::Calculated))
+        })
+        .map(with_index)
+        .collect();
+    let init_unknowns = md
+        .initial_unknowns
+        .iter()
+        .filter_map(|u| md.variable_at(u.index).map(|v| (u.index, v)))
+        .filter(|(_, v)| v.ty == VarType::Real)
+        .collect();
+    Roles {
+        states: states.iter().map(|(s, _)| with_index(s)).collect(),
+        derivatives: states.iter().map(|(_, d)| with_index(d)).collect(),
+        inputs,
+        outputs,
+        init_knowns,
+        init_unknowns,
+    }
+}
+
+/// An instance initialized at `p` and taken to continuousTimeMode at t = 0.
+pub fn in_continuous_time<'a>(s: &Subject<'a>, p: &Point) -> Me<'a> {
+    let me = Me::new(s);
+    for (name, value) in &p.starts {
+        me.start(s.md, name, *value);
+    }
+    me.enter();
+    assert_eq!(
+        me.exit(),
+        OK,
+        "{}: fmi2ExitInitializationMode: {}",
+        p.label,
+        me.log()
+    );
+    me.iterate();
+    assert_eq!(me.enter_ct(), OK, "{}: {}", p.label, me.log());
+    me
+}
+
+/// The declared dependencies of a list of unknowns: index -> set of known indices (`None`:
+/// the attribute is absent, i.e. every known).
+fn declared(list: &[fmi2_build::Unknown]) -> BTreeMap<usize, Option<BTreeSet<usize>>> {
+    list.iter()
+        .map(|u| {
+            (
+                u.index,
+                u.dependencies.as_ref().map(|d| d.iter().copied().collect()),
+            )
+        })
+        .collect()
+}
+
+/// The values that a perturbation can move: derivatives then Real outputs.
+fn observe(me: &Me<'_>, out_vrs: &[u32]) -> Vec<f64> {
+    let mut v = me.dx();
+    v.extend(me.reals(out_vrs));
+    v
+}
+
+/// Adds to `seen` the unknowns (row indices) whose value differs between `base` and `moved`.
+fn record_moves(
+    base: &[f64],
+    moved: &[f64],
+    rows: &[usize],
+    known: usize,
+    seen: &mut BTreeMap<usize, BTreeSet<usize>>,
+) {
+    for ((b, m), &row) in base.iter().zip(moved).zip(rows) {
+        if b.to_bits() != m.to_bits() {
+            seen.entry(row).or_default().insert(known);
+        }
+    }
+}
+
+/// A perturbation of `x` that stays inside `[min, max]`: about 1e-6 of its size, away from
+/// the nearer bound.
+fn nudge(x: f64, nominal: f64, min: Option<f64>, max: Option<f64>) -> f64 {
+    let h = 1e-6 * x.abs().max(nominal);
+    if max.is_some_and(|m| x + h > m)
+        || (min.is_some_and(|m| x - h < m) && x + h <= max.unwrap_or(f64::INFINITY))
+    {
+        if max.is_some_and(|m| x + h > m) {
+            x - h
+        } else {
+            x + h
+        }
+    } else {
+        x + h
+    }
+}
+
+/// The continuous-time sparsity at every point: (unknown index -> known indices), for the
+/// derivatives and the Real outputs together.
+pub fn detected_continuous_time(s: &Subject<'_>) -> BTreeMap<usize, BTreeSet<usize>> {
+    let r = roles(s.md);
+    let out_vrs: Vec<u32> = r.outputs.iter().map(|(_, v)| v.vr).collect();
+    let rows: Vec<usize> = r
+        .derivatives
+        .iter()
+        .chain(&r.outputs)
+        .map(|(i, _)| *i)
+        .collect();
+    let mut seen = BTreeMap::new();
+    for p in &s.points {
+        let me = in_continuous_time(s, p);
+        let x0 = me.x();
+        let nominal = me.nominals();
+        let base = observe(&me, &out_vrs);
+        for (j, (idx, _)) in r.states.iter().enumerate() {
+            for sign in [1.0, -1.0] {
+                let mut x = x0.clone();
+                x[j] += sign * 1e-6 * x0[j].abs().max(nominal[j]);
+                assert_eq!(me.set_x(&x), OK, "{}: {}", p.label, me.log());
+                record_moves(&base, &observe(&me, &out_vrs), &rows, *idx, &mut seen);
+            }
+        }
+        assert_eq!(me.set_x(&x0), OK);
+        assert_eq!(
+            observe(&me, &out_vrs),
+            base,
+            "{}: the states restored",
+            p.label
+        );
+        for (idx, u) in &r.inputs {
+            let u0 = me.reals(&[u.vr])[0];
+            let moved = nudge(u0, u.nominal.unwrap_or(1.0), u.min, u.max);
+            assert_eq!(
+                me.set_real(u.vr, moved),
+                OK,
+                "{}: {} = {moved}: {}",
+                p.label,
+                u.name,
+                me.log()
+            );
+            record_moves(&base, &observe(&me, &out_vrs), &rows, *idx, &mut seen);
+            assert_eq!(me.set_real(u.vr, u0), OK);
+        }
+    }
+    seen
+}
+
+/// The initialization sparsity over every point: (initial unknown index -> known indices).
+pub fn detected_initialization(s: &Subject<'_>) -> BTreeMap<usize, BTreeSet<usize>> {
+    let r = roles(s.md);
+    let vrs: Vec<u32> = r.init_unknowns.iter().map(|(_, v)| v.vr).collect();
+    let rows: Vec<usize> = r.init_unknowns.iter().map(|(i, _)| *i).collect();
+    // Initial unknowns after fmi2ExitInitializationMode, with the point's starts and one
+    // known moved (or none).
+    let initial = |p: &Point, moved: Option<(&Variable, Start)>| -> Option<Vec<f64>> {
+        let me = Me::new(s);
+        for (name, value) in &p.starts {
+            me.start(s.md, name, *value);
+        }
+        if let Some((v, value)) = moved {
+            me.start(s.md, &v.name, value);
+        }
+        me.enter();
+        if me.exit() != OK {
+            return None;
+        }
+        Some(me.reals(&vrs))
+    };
+    let mut seen = BTreeMap::new();
+    for p in &s.points {
+        let base = initial(p, None).unwrap_or_else(|| panic!("{} initializes", p.label));
+        for (idx, v) in &r.init_knowns {
+            let current = p.starts.iter().find(|(n, _)| *n == v.name).map(|(_, s)| *s);
+            let moved = match (v.ty, current) {
+                (VarType::Real, c) => {
+                    let x = match c {
+                        Some(Start::Real(x)) => x,
+                        _ => match &v.start {
+                            Some(fmi2_build::Value::Real(x)) => *x,
+                            _ => continue,
+                        },
+                    };
+                    Start::Real(nudge(
+                        x,
+                        v.nominal.unwrap_or(1.0).min(x.abs().max(1e-300)),
+                        v.min,
+                        v.max,
+                    ))
+                }
+                (VarType::Boolean, c) => {
+                    let b = match c {
+                        Some(Start::Boolean(b)) => b,
+                        _ => matches!(v.start, Some(fmi2_build::Value::Boolean(true))),
+                    };
+                    Start::Boolean(!b)
+                }
+                (VarType::Integer | VarType::Enumeration, c) => {
+                    let i = match c {
+                        Some(Start::Integer(i)) => i,
+                        _ => match v.start {
+                            Some(fmi2_build::Value::Integer(i)) => i,
+                            _ => continue,
+                        },
+                    };
+                    let up = i + 1;
+                    Start::Integer(if v.max.is_some_and(|m| f64::from(up) > m) {
+                        i - 1
+                    } else {
+                        up
+                    })
+                }
+                _ => continue,
+            };
+            // A discrete switch may make the point meaningless (e.g. no solution); it then
+            // shows no dependency here, and another point covers that mode.
+            if let Some(after) = initial(p, Some((v, moved))) {
+                record_moves(&base, &after, &rows, *idx, &mut seen);
+            }
+        }
+    }
+    seen
+}
+
+fn names(md: &ModelDescription, set: &BTreeSet<usize>) -> Vec<String> {
+    set.iter()
+        .map(|&i| {
+            md.variable_at(i)
+                .map_or(format!("#{i}"), |v| v.name.clone())
+        })
+        .collect()
+}
+
+/// Compares detected and declared dependencies; returns the problems found.
+fn compare(
+    md: &ModelDescription,
+    list: &str,
+    declared: &BTreeMap<usize, Option<BTreeSet<usize>>>,
+    detected: &BTreeMap<usize, BTreeSet<usize>>,
+) -> Vec<String> {
+    let mut problems = Vec::new();
+    let empty = BTreeSet::new();
+    for (&row, decl) in declared {
+        let name = &md.variable_at(row).unwrap().name;
+        let got = detected.get(&row).unwrap_or(&empty);
+        let Some(decl) = decl else {
+            problems.push(format!(
+                "{list}: {name} declares no dependency list (detected {:?})",
+                names(md, got)
+            ));
+            continue;
+        };
+        let missing: BTreeSet<usize> = got.difference(decl).copied().collect();
+        let unseen: BTreeSet<usize> = decl.difference(got).copied().collect();
+        if !missing.is_empty() {
+            problems.push(format!(
+                "{list}: {name} depends on {:?}, not declared",
+                names(md, &missing)
+            ));
+        }
+        if !unseen.is_empty() {
+            problems.push(format!(
+                "{list}: {name} declares {:?}, which no operating point shows",
+                names(md, &unseen)
+            ));
+        }
+    }
+    problems
+}
+
+/// See the module documentation. Prints the detected lists as `<ModelStructure>` would write
+/// them, so that a changed model shows the lines to write.
+pub fn declared_structure_covers_the_detected_sparsity(s: &Subject<'_>) {
+    let md = s.md;
+    let ct = detected_continuous_time(s);
+    let init = detected_initialization(s);
+    let print = |title: &str, m: &BTreeMap<usize, BTreeSet<usize>>| {
+        println!("{title}:");
+        for (row, deps) in m {
+            let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
+            println!(
+                "  {row} {}: \"{}\"",
+                md.variable_at(*row).unwrap().name,
+                list.join(" ")
+            );
+        }
+    };
+    print("detected continuous-time dependencies", &ct);
+    print("detected initial dependencies", &init);
+    let mut problems = compare(md, "<Derivatives>", &declared(&md.derivatives), &ct);
+    // Only Real continuous outputs can be perturbed; a discrete output (a mode number)
+    // changes at events only and declares no dependency.
+    let real_outputs: BTreeSet<usize> = roles(md).outputs.iter().map(|(i, _)| *i).collect();
+    let outputs: BTreeMap<_, _> = declared(&md.outputs)
+        .into_iter()
+        .filter(|(i, _)| real_outputs.contains(i))
+        .collect();
+    problems.extend(compare(md, "<Outputs>", &outputs, &ct));
+    let real_init: BTreeSet<usize> = roles(md).init_unknowns.iter().map(|(i, _)| *i).collect();
+    let initial: BTreeMap<_, _> = declared(&md.initial_unknowns)
+        .into_iter()
+        .filter(|(i, _)| real_init.contains(i))
+        .collect();
+    problems.extend(compare(md, "<InitialUnknowns>", &initial, &init));
+    for u in md
+        .outputs
+        .iter()
+        .filter(|u| !real_outputs.contains(&u.index))
+    {
+        assert_eq!(
+            u.dependencies.as_deref(),
+            Some(&[][..]),
+            "discrete output {} lists dependencies",
+            u.index
+        );
+    }
+    assert!(
+        problems.is_empty(),
+        "{} problems:\n{}",
+        problems.len(),
+        problems.join("\n")
+    );
+}
