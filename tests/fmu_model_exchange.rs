@@ -64,3 +64,13 @@ fn subject() -> Subject<'static> {
 fn declared_structure_covers_the_detected_sparsity() {
     me_checks::declared_structure_covers_the_detected_sparsity(&subject());
 }
+
+#[test]
+fn directional_derivatives_match_central_differences() {
+    me_checks::directional_derivatives_match_central_differences(&subject());
+}
+
+#[test]
+fn serialized_states_round_trip_in_continuous_time_mode() {
+    me_checks::serialized_states_round_trip_in_continuous_time_mode(&subject());
+}

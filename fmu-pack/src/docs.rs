@@ -377,7 +377,17 @@ fn table<'a>(
             cells.push(opt(v.max));
         }
         if feedthrough {
-            cells.push(match md.output_dependencies(v) {
+            // Direct feedthrough: the inputs among the output's dependencies (the states
+            // it depends on are not feedthrough).
+            let inputs = md.output_dependencies(v).map(|d| {
+                d.into_iter()
+                    .filter(|n| {
+                        md.variable(n)
+                            .is_some_and(|k| k.causality == Causality::Input)
+                    })
+                    .collect::<Vec<_>>()
+            });
+            cells.push(match inputs {
                 None => "all inputs".to_owned(),
                 Some(d) if d.is_empty() => "none".to_owned(),
                 Some(d) => d

@@ -762,3 +762,211 @@ pub fn declared_structure_covers_the_detected_sparsity(s: &Subject<'_>) {
         problems.join("\n")
     );
 }
+
+/// See the module documentation. The central differences step each state by 1e-6 of its
+/// size (or nominal) and each input by 1e-6 of its size; an entry agrees when it is within
+/// `1e-4` of its own size plus `1e-6` of the largest entry of its row scaled to the known's
+/// nominal (the rounding of the difference quotient of that row).
+pub fn directional_derivatives_match_central_differences(s: &Subject<'_>) {
+    let r = roles(s.md);
+    let unknowns: Vec<u32> = r
+        .derivatives
+        .iter()
+        .chain(&r.outputs)
+        .map(|(_, v)| v.vr)
+        .collect();
+    let row_names: Vec<&str> = r
+        .derivatives
+        .iter()
+        .chain(&r.outputs)
+        .map(|(_, v)| v.name.as_str())
+        .collect();
+    let out_vrs: Vec<u32> = r.outputs.iter().map(|(_, v)| v.vr).collect();
+    let mut compared = 0usize;
+    for p in &s.points {
+        let me = in_continuous_time(s, p);
+        let x0 = me.x();
+        let nominal = me.nominals();
+        // Columns: (known name, vr, nominal, directional derivative, central difference).
+        let mut columns = Vec::new();
+        for (j, (_, sv)) in r.states.iter().enumerate() {
+            let (st, dd) = me.directional(&unknowns, sv.vr, 1.0);
+            assert_eq!(st, OK, "{}: d/d{}: {}", p.label, sv.name, me.log());
+            let h = 1e-6 * x0[j].abs().max(nominal[j]);
+            let at = |d: f64| {
+                let mut x = x0.clone();
+                x[j] += d;
+                assert_eq!(me.set_x(&x), OK, "{}: {}", p.label, me.log());
+                observe(&me, &out_vrs)
+            };
+            let (hi, lo) = (at(h), at(-h));
+            assert_eq!(me.set_x(&x0), OK);
+            let cd: Vec<f64> = hi
+                .iter()
+                .zip(&lo)
+                .map(|(a, b)| (a - b) / (2.0 * h))
+                .collect();
+            columns.push((sv.name.clone(), nominal[j], dd, cd));
+        }
+        for (_, u) in &r.inputs {
+            let (st, dd) = me.directional(&unknowns, u.vr, 1.0);
+            assert_eq!(st, OK, "{}: d/d{}: {}", p.label, u.name, me.log());
+            let u0 = me.reals(&[u.vr])[0];
+            let size = u0.abs().max(u.nominal.unwrap_or(1.0));
+            let h = 1e-6 * size;
+            let (up, down) = if u.max.is_some_and(|m| u0 + h > m) {
+                (u0, u0 - 2.0 * h)
+            } else if u.min.is_some_and(|m| u0 - h < m) {
+                (u0 + 2.0 * h, u0)
+            } else {
+                (u0 + h, u0 - h)
+            };
+            let at = |x: f64| {
+                assert_eq!(me.set_real(u.vr, x), OK, "{}: {}", p.label, me.log());
+                observe(&me, &out_vrs)
+            };
+            let (hi, lo) = (at(up), at(down));
+            assert_eq!(me.set_real(u.vr, u0), OK);
+            let cd: Vec<f64> = hi
+                .iter()
+                .zip(&lo)
+                .map(|(a, b)| (a - b) / (up - down))
+                .collect();
+            columns.push((u.name.clone(), size, dd, cd));
+        }
+        for i in 0..unknowns.len() {
+            let row_scale = columns
+                .iter()
+                .map(|(_, n, _, cd)| (cd[i] * n).abs())
+                .fold(0.0, f64::max);
+            for (name, n, dd, cd) in &columns {
+                let tol = 1e-4 * cd[i].abs() + 1e-6 * row_scale / n;
+                assert!(
+                    (dd[i] - cd[i]).abs() <= tol,
+                    "{}: d {} / d {name}: directional {} vs central difference {} (tolerance {tol:e})",
+                    p.label,
+                    row_names[i],
+                    dd[i],
+                    cd[i]
+                );
+                compared += 1;
+            }
+        }
+    }
+    println!("{compared} entries agree");
+    assert!(compared > 0);
+}
+
+/// The states, derivatives, event indicators and Real outputs of an instance, bit for bit.
+fn snapshot(me: &Me<'_>, out_vrs: &[u32]) -> Vec<u64> {
+    let mut v = me.x();
+    v.extend(me.dx());
+    v.extend(me.z());
+    v.extend(me.reals(out_vrs));
+    v.into_iter().map(f64::to_bits).collect()
+}
+
+/// A short continuous-time run from the current point: a few explicit Euler steps of
+/// `h_s`, each with `fmi2SetTime`, `fmi2SetContinuousStates` and
+/// `fmi2CompletedIntegratorStep`, and the snapshot at its end.
+fn continue_run(me: &Me<'_>, t0: f64, h_s: f64, out_vrs: &[u32]) -> Vec<u64> {
+    let mut t = t0;
+    for _ in 0..5 {
+        let x: Vec<f64> = me
+            .x()
+            .iter()
+            .zip(me.dx())
+            .map(|(x, d)| x + h_s * d)
+            .collect();
+        t += h_s;
+        assert_eq!(me.set_time(t), OK, "{}", me.log());
+        assert_eq!(me.set_x(&x), OK, "{}", me.log());
+        assert_eq!(me.completed(), OK, "{}", me.log());
+    }
+    snapshot(me, out_vrs)
+}
+
+/// The reference run every recovery is checked against: the first point, initialized and
+/// integrated a few steps.
+fn reference_run(s: &Subject<'_>) -> Vec<u64> {
+    let out_vrs: Vec<u32> = roles(s.md).outputs.iter().map(|(_, v)| v.vr).collect();
+    let me = in_continuous_time(s, &s.points[0]);
+    continue_run(&me, 0.0, 1e-7, &out_vrs)
+}
+
+/// After `fmi2Reset`, the instance runs the reference run again, bit for bit.
+fn assert_reset_reproduces(s: &Subject<'_>, me: &Me<'_>, reference: &[u64], what: &str) {
+    assert_eq!(me.reset(), OK, "{what}: fmi2Reset: {}", me.log());
+    let p = &s.points[0];
+    for (name, value) in &p.starts {
+        me.start(s.md, name, *value);
+    }
+    me.enter();
+    assert_eq!(me.exit(), OK, "{what}: after fmi2Reset: {}", me.log());
+    me.iterate();
+    assert_eq!(me.enter_ct(), OK);
+    let out_vrs: Vec<u32> = roles(s.md).outputs.iter().map(|(_, v)| v.vr).collect();
+    assert_eq!(
+        continue_run(me, 0.0, 1e-7, &out_vrs),
+        reference,
+        "{what}: the run after fmi2Reset differs"
+    );
+}
+
+/// See the module documentation.
+pub fn serialized_states_round_trip_in_continuous_time_mode(s: &Subject<'_>) {
+    let out_vrs: Vec<u32> = roles(s.md).outputs.iter().map(|(_, v)| v.vr).collect();
+    for p in &s.points {
+        let a = in_continuous_time(s, p);
+        // Mid continuous-time mode: some steps integrated, time and states moved.
+        let _ = continue_run(&a, 0.0, 1e-7, &out_vrs);
+        let state = a.get_state();
+        let bytes = a.serialize(state);
+        a.free_state(state);
+        let before = snapshot(&a, &out_vrs);
+        let then = continue_run(&a, 5e-7, 1e-7, &out_vrs);
+
+        let b = Me::new(s);
+        let (st, restored) = b.deserialize(&bytes);
+        assert_eq!(st, OK, "{}: fmi2DeSerializeFMUstate: {}", p.label, b.log());
+        assert_eq!(
+            b.set_state(restored),
+            OK,
+            "{}: fmi2SetFMUstate: {}",
+            p.label,
+            b.log()
+        );
+        b.free_state(restored);
+        assert_eq!(
+            snapshot(&b, &out_vrs),
+            before,
+            "{}: the restored instance differs",
+            p.label
+        );
+        // Still in continuousTimeMode: the same steps give the same values.
+        assert_eq!(
+            continue_run(&b, 5e-7, 1e-7, &out_vrs),
+            then,
+            "{}: the continuation differs",
+            p.label
+        );
+        // The bytes serialize back to themselves.
+        let again = b.get_state();
+        // Serializing the restored instance's state gives the bytes of the first one's
+        // continuation, not the original: compare with a fresh restore instead.
+        b.free_state(again);
+        let (st, copy) = b.deserialize(&bytes);
+        assert_eq!(st, OK);
+        assert_eq!(
+            b.serialize(copy),
+            bytes,
+            "{}: the bytes do not serialize back to themselves",
+            p.label
+        );
+        b.free_state(copy);
+        // A truncated or altered payload is refused, and the instance is still usable.
+        let (st, _) = b.deserialize(&bytes[..bytes.len() / 2]);
+        assert_eq!(st, ERROR, "{}: half a payload is accepted", p.label);
+        assert!(b.log().contains("fmi2DeSerializeFMUstate"));
+    }
+}

@@ -1,6 +1,7 @@
 //! The piston pump's Model Exchange through its C API (checks shared by every FMU,
 //! `fmus/common/me_checks.rs`).
 
+#[allow(unused_macros)]
 #[path = "../../common/fmu_checks.rs"]
 mod fmu_checks;
 #[path = "../../common/me_checks.rs"]
@@ -45,4 +46,14 @@ fn subject() -> Subject<'static> {
 #[test]
 fn declared_structure_covers_the_detected_sparsity() {
     me_checks::declared_structure_covers_the_detected_sparsity(&subject());
+}
+
+#[test]
+fn directional_derivatives_match_central_differences() {
+    me_checks::directional_derivatives_match_central_differences(&subject());
+}
+
+#[test]
+fn serialized_states_round_trip_in_continuous_time_mode() {
+    me_checks::serialized_states_round_trip_in_continuous_time_mode(&subject());
 }
