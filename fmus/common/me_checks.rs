@@ -970,3 +970,208 @@ pub fn serialized_states_round_trip_in_continuous_time_mode(s: &Subject<'_>) {
         assert!(b.log().contains("fmi2DeSerializeFMUstate"));
     }
 }
+
+/// One bad call: what it is, the call (on an instance in continuousTimeMode at the first
+/// point, a few steps in), and the words its log message must contain.
+type BadCall = (
+    &'static str,
+    Box<dyn Fn(&Me<'_>) -> sys::fmi2Status>,
+    Vec<String>,
+);
+
+/// The bad calls every FMU must refuse.
+fn bad_calls(s: &Subject<'_>) -> Vec<BadCall> {
+    let md = s.md;
+    let r = roles(md);
+    let nx = r.states.len();
+    let input = r.inputs[0].1.vr;
+    let fixed = md
+        .variables
+        .iter()
+        .find(|v| {
+            v.causality == Causality::Parameter
+                && v.variability == Variability::Fixed
+                && v.ty == VarType::Real
+        })
+        .expect("a fixed Real parameter")
+        .vr;
+    let discrete = md.variables.iter().find(|v| {
+        v.causality == Causality::Parameter && matches!(v.ty, VarType::Boolean | VarType::Integer)
+    });
+    let w = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let mut calls: Vec<BadCall> = vec![
+        (
+            "fmi2GetContinuousStates with nx + 1",
+            Box::new(move |me| {
+                let mut x = vec![0.0; nx + 1];
+                // SAFETY: a live instance, nx + 1 writable values.
+                unsafe { (me.fmu.fmi2GetContinuousStates)(me.c, x.as_mut_ptr(), nx + 1) }
+            }),
+            w(&["fmi2GetContinuousStates", &(nx + 1).to_string()]),
+        ),
+        (
+            "fmi2SetContinuousStates with nx - 1",
+            Box::new(move |me| {
+                let x = me.x();
+                // SAFETY: a live instance, nx - 1 readable values.
+                unsafe { (me.fmu.fmi2SetContinuousStates)(me.c, x.as_ptr(), nx - 1) }
+            }),
+            w(&["fmi2SetContinuousStates", &(nx - 1).to_string()]),
+        ),
+        (
+            "fmi2GetEventIndicators with ni + 1",
+            Box::new(move |me| {
+                let n = me.nz + 1;
+                let mut z = vec![0.0; n];
+                // SAFETY: a live instance, n writable values.
+                unsafe { (me.fmu.fmi2GetEventIndicators)(me.c, z.as_mut_ptr(), n) }
+            }),
+            w(&["fmi2GetEventIndicators"]),
+        ),
+        (
+            "fmi2GetDerivatives into NULL",
+            Box::new(move |me| {
+                // SAFETY: the FMU must check the NULL pointer before writing.
+                unsafe { (me.fmu.fmi2GetDerivatives)(me.c, null_mut(), nx) }
+            }),
+            w(&["fmi2GetDerivatives", "NULL"]),
+        ),
+        (
+            "fmi2SetContinuousStates from NULL",
+            Box::new(move |me| {
+                // SAFETY: the FMU must check the NULL pointer before reading.
+                unsafe { (me.fmu.fmi2SetContinuousStates)(me.c, null(), nx) }
+            }),
+            w(&["fmi2SetContinuousStates", "NULL"]),
+        ),
+        (
+            "fmi2GetNominalsOfContinuousStates into NULL",
+            Box::new(move |me| {
+                // SAFETY: as above.
+                unsafe { (me.fmu.fmi2GetNominalsOfContinuousStates)(me.c, null_mut(), nx) }
+            }),
+            w(&["fmi2GetNominalsOfContinuousStates", "NULL"]),
+        ),
+        (
+            "a NaN state",
+            Box::new(|me| {
+                let mut x = me.x();
+                x[0] = f64::NAN;
+                me.set_x(&x)
+            }),
+            w(&["fmi2SetContinuousStates", "NaN"]),
+        ),
+        (
+            "a NaN time",
+            Box::new(|me| me.set_time(f64::NAN)),
+            w(&["fmi2SetTime", "NaN"]),
+        ),
+        (
+            "time going back",
+            Box::new(|me| me.set_time(-1.0)),
+            w(&["fmi2SetTime", "-1"]),
+        ),
+        (
+            "fmi2SetContinuousStates in eventMode",
+            Box::new(|me| {
+                let x = me.x();
+                assert_eq!(me.enter_event(), OK);
+                me.set_x(&x)
+            }),
+            w(&["fmi2SetContinuousStates", "eventMode"]),
+        ),
+        (
+            "an input set in terminated",
+            Box::new(move |me| {
+                assert_eq!(me.terminate(), OK);
+                let u = me.reals(&[input])[0];
+                me.set_real(input, u)
+            }),
+            w(&["fmi2SetReal", "terminated"]),
+        ),
+        (
+            "a fixed parameter set in continuousTimeMode",
+            Box::new(move |me| {
+                let p = me.reals(&[fixed])[0];
+                me.set_real(fixed, p)
+            }),
+            w(&["fmi2SetReal"]),
+        ),
+        (
+            "fmi2EnterContinuousTimeMode in continuousTimeMode",
+            Box::new(|me| me.enter_ct()),
+            w(&["fmi2EnterContinuousTimeMode", "continuousTimeMode"]),
+        ),
+        (
+            "fmi2NewDiscreteStates in continuousTimeMode",
+            Box::new(|me| me.new_discrete_states().0),
+            w(&["fmi2NewDiscreteStates", "continuousTimeMode"]),
+        ),
+        (
+            "fmi2DoStep (Co-Simulation) on a Model Exchange instance",
+            // SAFETY: a live instance.
+            Box::new(|me| unsafe { (me.fmu.fmi2DoStep)(me.c, 0.0, 1e-3, 1) }),
+            w(&["fmi2DoStep", "Co-Simulation"]),
+        ),
+    ];
+    if let Some(v) = discrete {
+        let (vr, ty) = (v.vr, v.ty);
+        calls.push((
+            "a discrete parameter set in continuousTimeMode",
+            Box::new(move |me| {
+                // SAFETY: a live instance, one value.
+                unsafe {
+                    if ty == VarType::Boolean {
+                        let mut b = 0;
+                        assert_eq!((me.fmu.fmi2GetBoolean)(me.c, &vr, 1, &mut b), OK);
+                        (me.fmu.fmi2SetBoolean)(me.c, &vr, 1, &b)
+                    } else {
+                        let mut i = 0;
+                        assert_eq!((me.fmu.fmi2GetInteger)(me.c, &vr, 1, &mut i), OK);
+                        (me.fmu.fmi2SetInteger)(me.c, &vr, 1, &i)
+                    }
+                }
+            }),
+            w(&["continuousTimeMode"]),
+        ));
+    }
+    calls
+}
+
+/// See the module documentation.
+pub fn bad_calls_are_refused_and_the_instance_recovers(s: &Subject<'_>) {
+    let out_vrs: Vec<u32> = roles(s.md).outputs.iter().map(|(_, v)| v.vr).collect();
+    let reference = reference_run(s);
+    // The continuation from the point where each bad call is made, on a fresh instance.
+    let fresh = in_continuous_time(s, &s.points[0]);
+    let _ = continue_run(&fresh, 0.0, 1e-7, &out_vrs);
+    let continuation = continue_run(&fresh, 5e-7, 1e-7, &out_vrs);
+    for (what, call, words) in bad_calls(s) {
+        let me = in_continuous_time(s, &s.points[0]);
+        let _ = continue_run(&me, 0.0, 1e-7, &out_vrs);
+        let saved = me.get_state();
+        me.log();
+        assert_eq!(call(&me), ERROR, "{what} is not refused");
+        let log = me.log();
+        assert!(
+            words.iter().all(|w| log.contains(w.as_str())),
+            "{what}: the message {log:?} does not name {words:?}"
+        );
+        // Refused calls put the instance into error; restoring the state saved before makes
+        // it continue exactly as a fresh one, and so does fmi2Reset.
+        assert_eq!(
+            me.set_state(saved),
+            OK,
+            "{what}: fmi2SetFMUstate: {}",
+            me.log()
+        );
+        assert_eq!(
+            continue_run(&me, 5e-7, 1e-7, &out_vrs),
+            continuation,
+            "{what}: the run after restoring differs"
+        );
+        me.free_state(saved);
+        assert_eq!(call(&me), ERROR, "{what} is not refused the second time");
+        assert_reset_reproduces(s, &me, &reference, what);
+    }
+}

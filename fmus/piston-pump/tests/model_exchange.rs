@@ -57,3 +57,8 @@ fn directional_derivatives_match_central_differences() {
 fn serialized_states_round_trip_in_continuous_time_mode() {
     me_checks::serialized_states_round_trip_in_continuous_time_mode(&subject());
 }
+
+#[test]
+fn bad_calls_are_refused_and_the_instance_recovers() {
+    me_checks::bad_calls_are_refused_and_the_instance_recovers(&subject());
+}
