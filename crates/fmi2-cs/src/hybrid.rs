@@ -183,17 +183,32 @@ impl<M: HybridModel<N>, const N: usize> Fmi2Model for Simulation<M, N> {
     }
 
     fn get_continuous_states(&mut self, x: &mut [f64]) -> Result<(), ModelError> {
-        self.continuous_states(x);
+        // In initializationMode: the values initialization gives (as fmi2GetReal reads them).
+        if self.is_initialized() {
+            self.continuous_states(x);
+        } else {
+            self.provisional().map_err(error)?.continuous_states(x);
+        }
         Ok(())
     }
 
     fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<(), ModelError> {
-        self.derivatives(dx);
+        // In initializationMode: the values initialization gives (as fmi2GetReal reads them).
+        if self.is_initialized() {
+            self.derivatives(dx);
+        } else {
+            self.provisional().map_err(error)?.derivatives(dx);
+        }
         Ok(())
     }
 
     fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<(), ModelError> {
-        self.event_indicators(z);
+        // In initializationMode: the values initialization gives (as fmi2GetReal reads them).
+        if self.is_initialized() {
+            self.event_indicators(z);
+        } else {
+            self.provisional().map_err(error)?.event_indicators(z);
+        }
         Ok(())
     }
 

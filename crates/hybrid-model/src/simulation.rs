@@ -590,8 +590,9 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         Ok(())
     }
 
-    /// A provisional initialized copy (to read outputs before initialization is complete).
-    fn provisional(&self) -> ModelResult<Self> {
+    /// A provisional initialized copy (to read outputs, states and derivatives before
+    /// initialization is complete).
+    pub fn provisional(&self) -> ModelResult<Self> {
         let mut s = self.clone();
         s.initialize()?;
         Ok(s)

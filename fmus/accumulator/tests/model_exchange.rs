@@ -66,3 +66,13 @@ fn serialized_states_round_trip_in_continuous_time_mode() {
 fn bad_calls_are_refused_and_the_instance_recovers() {
     me_checks::bad_calls_are_refused_and_the_instance_recovers(&subject());
 }
+
+#[test]
+fn random_call_sequences_follow_the_state_machine() {
+    me_checks::random_call_sequences_follow_the_state_machine(&subject(), 300);
+}
+
+#[test]
+fn initialization_mode_gives_the_initial_values() {
+    me_checks::initialization_mode_gives_the_initial_values(&subject());
+}
