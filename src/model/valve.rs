@@ -249,7 +249,14 @@ impl ValveModel {
             return;
         }
         let e = evaluate(g, &self.vars.params.model, u, y, &self.mode);
-        self.mode.contact = mode_at_rest(y[X], e.f_net, g.x_max, g.f_c);
+        // A spool resting on a stop is at that stop, whatever rounding left in `x` (an
+        // importer hands back `x` = 3e-25 m at the left stop): the force alone decides.
+        let x = match self.mode.contact {
+            Contact::LeftStop => y[X].min(0.0),
+            Contact::RightStop => y[X].max(g.x_max),
+            _ => y[X],
+        };
+        self.mode.contact = mode_at_rest(x, e.f_net, g.x_max, g.f_c);
     }
 }
 
