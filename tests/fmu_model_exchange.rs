@@ -89,3 +89,38 @@ fn random_call_sequences_follow_the_state_machine() {
 fn initialization_mode_gives_the_initial_values() {
     me_checks::initialization_mode_gives_the_initial_values(&subject());
 }
+
+/// An event in which none of the valve's indicators fired (another FMU's event, in a master
+/// that integrates several) leaves a spool resting on its stop there, also when the importer
+/// hands back the position with rounding (3e-25 m instead of 0): the resting force, not the
+/// last bit of `x`, decides.
+#[test]
+fn a_resting_spool_stays_on_its_stop_through_an_event_of_another_fmu() {
+    let s = subject();
+    let me = me_checks::in_continuous_time(&s, &s.points[2]);
+    let contact = |me: &me_checks::Me<'_>| {
+        let vr = common::vr("contact");
+        let mut c = -1;
+        // SAFETY: a live instance, one value.
+        assert_eq!(
+            unsafe { (me.fmu.fmi2GetInteger)(me.c, &vr, 1, &mut c) },
+            common::OK
+        );
+        c
+    };
+    let resting = contact(&me);
+    let mut x = me.x();
+    assert_eq!(x[0], 0.0, "{}: x = {} m", s.points[2].label, x[0]);
+    x[0] = 3e-25;
+    assert_eq!(me.set_x(&x), common::OK);
+    assert_eq!(me.enter_event(), common::OK);
+    me.iterate();
+    assert_eq!(me.enter_ct(), common::OK);
+    assert_eq!(
+        contact(&me),
+        resting,
+        "the spool left its stop: {}",
+        me.log()
+    );
+    assert_eq!(me.dx()[0], 0.0);
+}
