@@ -82,7 +82,7 @@ fn bad_calls_are_refused_and_the_instance_recovers() {
 
 #[test]
 fn random_call_sequences_follow_the_state_machine() {
-    me_checks::random_call_sequences_follow_the_state_machine(&subject(), 300);
+    me_checks::random_call_sequences_follow_the_state_machine(&subject(), 1000);
 }
 
 #[test]
@@ -123,4 +123,9 @@ fn a_resting_spool_stays_on_its_stop_through_an_event_of_another_fmu() {
         me.log()
     );
     assert_eq!(me.dx()[0], 0.0);
+}
+
+#[test]
+fn corrupted_state_bytes_are_refused_or_restored_sanely() {
+    me_checks::corrupted_state_bytes_are_refused_or_restored_sanely(&subject(), 2000);
 }

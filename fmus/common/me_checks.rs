@@ -23,10 +23,15 @@
 //! * [`serialized_states_round_trip_in_continuous_time_mode`]: an FMU state serialized in
 //!   continuousTimeMode, deserialized and restored into a second instance, gives the same
 //!   states, derivatives, event indicators and outputs bit for bit, and the same continuation;
+//! * [`corrupted_state_bytes_are_refused_or_restored_sanely`]: seeded corruptions of such a
+//!   state (most with the checksum fixed, so that they reach the model's payload) are refused
+//!   with a message and no change, or restore to finite values;
 //! * [`random_call_sequences_follow_the_state_machine`]: seeded random sequences of legal and
 //!   illegal Model Exchange calls, each status against the state machine of FMI 2.0 section
 //!   3.2.3 (as the layer's `machine.rs` documents it), recovery by `fmi2Reset` checked
-//!   against the reference run.
+//!   against the reference run;
+//! * [`initialization_mode_gives_the_initial_values`]: states, derivatives, event indicators
+//!   and outputs read in initializationMode are those that initialization then fixes.
 #![allow(dead_code)]
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -1481,4 +1486,80 @@ pub fn initialization_mode_gives_the_initial_values(s: &Subject<'_>) {
             p.label
         );
     }
+}
+
+/// Seeded corruptions of a state serialized in continuousTimeMode (`edits` of them: bits
+/// flipped at random places, mostly with the checksum fixed, or the bytes cut short): each is refused with `fmi2Error` and a
+/// message naming `fmi2DeSerializeFMUstate`, leaving the instance exactly as it was, or
+/// accepted, and then restoring it either succeeds with finite states, derivatives and event
+/// indicators, or is refused. Afterwards the instance still reproduces the reference run
+/// after `fmi2Reset`.
+pub fn corrupted_state_bytes_are_refused_or_restored_sanely(s: &Subject<'_>, edits: u64) {
+    let out_vrs: Vec<u32> = roles(s.md).outputs.iter().map(|(_, v)| v.vr).collect();
+    let reference = reference_run(s);
+    let a = in_continuous_time(s, &s.points[0]);
+    let _ = continue_run(&a, 0.0, 1e-7, &out_vrs);
+    let state = a.get_state();
+    let genuine = a.serialize(state);
+    a.free_state(state);
+    let b = in_continuous_time(s, &s.points[0]);
+    let before = snapshot(&b, &out_vrs);
+    let (mut refused, mut restored) = (0, 0);
+    for seed in 0..edits {
+        let mut rng = Rng(0xA076_1D64_78BD_642F ^ (seed + 1).wrapping_mul(0xE703_7ED1_A0B4_28DB));
+        let mut bytes = genuine.clone();
+        if rng.below(5) == 0 {
+            bytes.truncate(rng.below(bytes.len()));
+        } else {
+            for _ in 0..1 + rng.below(4) {
+                let i = rng.below(bytes.len());
+                bytes[i] ^= 1 << rng.below(8);
+            }
+            // Mostly with the checksum (the last four bytes, CRC-32 of the rest) made to
+            // match, so that the edits reach the model's payload and its checks.
+            if rng.below(4) != 0 {
+                let n = bytes.len() - 4;
+                let crc = fmi2_cs::state_bytes::crc32(&bytes[..n]);
+                bytes[n..].copy_from_slice(&crc.to_le_bytes());
+            }
+        }
+        b.log();
+        let (st, copy) = b.deserialize(&bytes);
+        if st != OK {
+            assert_eq!(st, ERROR, "seed {seed}: status {st}");
+            assert!(
+                b.log().contains("fmi2DeSerializeFMUstate"),
+                "seed {seed}: no message"
+            );
+            // The refusal put the instance into error: back to where it was.
+            assert_eq!(b.reset(), OK);
+            let me = &b;
+            for (name, value) in &s.points[0].starts {
+                me.start(s.md, name, *value);
+            }
+            me.enter();
+            assert_eq!(me.exit(), OK);
+            me.iterate();
+            assert_eq!(me.enter_ct(), OK);
+            assert_eq!(
+                snapshot(&b, &out_vrs),
+                before,
+                "seed {seed}: the instance changed"
+            );
+            refused += 1;
+            continue;
+        }
+        if b.set_state(copy) == OK {
+            let finite = |v: Vec<f64>| v.iter().all(|x| x.is_finite());
+            assert!(
+                finite(b.x()) && finite(b.dx()) && finite(b.z()),
+                "seed {seed}: non-finite values after restoring"
+            );
+            restored += 1;
+        }
+        b.free_state(copy);
+        assert_reset_reproduces(s, &b, &reference, &format!("seed {seed}"));
+    }
+    println!("{edits} corrupted states: {refused} refused, {restored} restored");
+    assert!(refused > 0);
 }

@@ -69,10 +69,15 @@ fn bad_calls_are_refused_and_the_instance_recovers() {
 
 #[test]
 fn random_call_sequences_follow_the_state_machine() {
-    me_checks::random_call_sequences_follow_the_state_machine(&subject(), 300);
+    me_checks::random_call_sequences_follow_the_state_machine(&subject(), 1000);
 }
 
 #[test]
 fn initialization_mode_gives_the_initial_values() {
     me_checks::initialization_mode_gives_the_initial_values(&subject());
+}
+
+#[test]
+fn corrupted_state_bytes_are_refused_or_restored_sanely() {
+    me_checks::corrupted_state_bytes_are_refused_or_restored_sanely(&subject(), 2000);
 }
