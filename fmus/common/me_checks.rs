@@ -5,32 +5,33 @@
 //! and each rig FMU's `tests/model_exchange.rs` include this file (`#[path]`) and call its
 //! checks with their own [`Subject`]:
 //!
-//! * [`declared_structure_covers_the_detected_sparsity`]: every state and input is perturbed
-//!   at every operating point, and every derivative or output that moves must be declared as
+//! * [`declared_structure_covers_the_detected_sparsity`] perturbs every state and input at
+//!   every operating point, and every derivative or output that moves must be declared as
 //!   depending on it (`<Derivatives>`, `<Outputs>`); every parameter and input is perturbed
 //!   before initialization, and every initial unknown that moves must be declared as depending
 //!   on it (`<InitialUnknowns>`). The declared lists are the union over the points, which
 //!   cover the model's modes: a declared dependency that no point shows fails too, so the
 //!   lists cannot grow beyond what the model does;
-//! * [`directional_derivatives_match_central_differences`]: `fmi2GetDirectionalDerivative`
-//!   of every derivative and output along every state and input against central differences
+//! * [`directional_derivatives_match_central_differences`] compares
+//!   `fmi2GetDirectionalDerivative` of every derivative and output along every state and
+//!   input with central differences
 //!   through `fmi2SetContinuousStates`, `fmi2SetReal`, `fmi2GetDerivatives` and `fmi2GetReal`;
-//! * [`bad_calls_are_refused_and_the_instance_recovers`]: wrong `nx`/`ni`, NULL arrays, NaN
-//!   states and time, time going back, `fmi2SetContinuousStates` outside continuousTimeMode,
+//! * [`bad_calls_are_refused_and_the_instance_recovers`] checks that wrong `nx`/`ni`, NULL
+//!   arrays, NaN states and time, time going back, `fmi2SetContinuousStates` outside continuousTimeMode,
 //!   variables set in the wrong mode, and functions of the other interface type each give
 //!   `fmi2Error` with a message naming the function, and the instance reproduces a reference
 //!   run after `fmi2Reset` and after restoring an FMU state;
-//! * [`serialized_states_round_trip_in_continuous_time_mode`]: an FMU state serialized in
+//! * [`serialized_states_round_trip_in_continuous_time_mode`] checks that an FMU state serialized in
 //!   continuousTimeMode, deserialized and restored into a second instance, gives the same
 //!   states, derivatives, event indicators and outputs bit for bit, and the same continuation;
-//! * [`corrupted_state_bytes_are_refused_or_restored_sanely`]: seeded corruptions of such a
+//! * [`corrupted_state_bytes_are_refused_or_restored_sanely`] checks that seeded corruptions of such a
 //!   state (most with the checksum fixed, so that they reach the model's payload) are refused
 //!   with a message and no change, or restore to finite values;
-//! * [`random_call_sequences_follow_the_state_machine`]: seeded random sequences of legal and
-//!   illegal Model Exchange calls, each status against the state machine of FMI 2.0 section
+//! * [`random_call_sequences_follow_the_state_machine`] runs seeded random sequences of legal
+//!   and illegal Model Exchange calls, each status against the state machine of FMI 2.0 section
 //!   3.2.3 (as the layer's `machine.rs` documents it), recovery by `fmi2Reset` checked
 //!   against the reference run;
-//! * [`initialization_mode_gives_the_initial_values`]: states, derivatives, event indicators
+//! * [`initialization_mode_gives_the_initial_values`] checks that states, derivatives, event indicators
 //!   and outputs read in initializationMode are those that initialization then fixes.
 #![allow(dead_code)]
 
