@@ -15,17 +15,7 @@ const fn real(
     causality: Causality,
     variability: Variability,
 ) -> VarInfo {
-    VarInfo {
-        name,
-        vr,
-        ty: VarType::Real,
-        causality,
-        variability,
-        min: f64::NEG_INFINITY,
-        max: f64::INFINITY,
-        nominal: 1.0,
-        unit: "",
-    }
+    VarInfo::new(name, vr, VarType::Real, causality, variability)
 }
 
 static VARIABLES: [VarInfo; 3] = [
@@ -72,14 +62,6 @@ impl Fmi2Model for Lag {
             TAU => return Err("tau must be positive".to_owned()),
             _ => self.u = value,
         }
-        Ok(())
-    }
-
-    fn setup_experiment(&mut self, _: Option<f64>, _: f64, _: Option<f64>) -> Result<(), String> {
-        Ok(())
-    }
-
-    fn enter_initialization(&mut self, _: &mut Ctx<'_>) -> Result<(), ModelError> {
         Ok(())
     }
 
