@@ -1493,7 +1493,8 @@ pub fn initialization_mode_gives_the_initial_values(s: &Subject<'_>) {
 /// flipped at random places, mostly with the checksum fixed, or the bytes cut short): each is refused with `fmi2Error` and a
 /// message naming `fmi2DeSerializeFMUstate`, leaving the instance exactly as it was, or
 /// accepted, and then restoring it either succeeds with finite states, derivatives and event
-/// indicators, or is refused. Afterwards the instance still reproduces the reference run
+/// indicators (each array may instead be refused with a message naming the non-finite
+/// value), or is refused. Afterwards the instance still reproduces the reference run
 /// after `fmi2Reset`.
 pub fn corrupted_state_bytes_are_refused_or_restored_sanely(s: &Subject<'_>, edits: u64) {
     let out_vrs: Vec<u32> = roles(s.md).outputs.iter().map(|(_, v)| v.vr).collect();
@@ -1505,7 +1506,7 @@ pub fn corrupted_state_bytes_are_refused_or_restored_sanely(s: &Subject<'_>, edi
     a.free_state(state);
     let b = in_continuous_time(s, &s.points[0]);
     let before = snapshot(&b, &out_vrs);
-    let (mut refused, mut restored) = (0, 0);
+    let (mut refused, mut restored, mut refused_later) = (0, 0, 0);
     for seed in 0..edits {
         let mut rng = Rng(0xA076_1D64_78BD_642F ^ (seed + 1).wrapping_mul(0xE703_7ED1_A0B4_28DB));
         let mut bytes = genuine.clone();
@@ -1551,16 +1552,40 @@ pub fn corrupted_state_bytes_are_refused_or_restored_sanely(s: &Subject<'_>, edi
             continue;
         }
         if b.set_state(copy) == OK {
-            let finite = |v: Vec<f64>| v.iter().all(|x| x.is_finite());
-            assert!(
-                finite(b.x()) && finite(b.dx()) && finite(b.z()),
-                "seed {seed}: non-finite values after restoring"
-            );
+            // Each array is finite, or refused with a message (a payload can hold values
+            // within their ranges whose equations still give NaN: the layer's check of the
+            // returned values keeps them from the importer).
+            for which in 0..3 {
+                let n = if which == 2 { b.nz } else { b.nx };
+                let mut v = vec![f64::NAN; n];
+                // SAFETY: a live instance, n writable values.
+                let st = unsafe {
+                    match which {
+                        0 => (b.fmu.fmi2GetContinuousStates)(b.c, v.as_mut_ptr(), n),
+                        1 => (b.fmu.fmi2GetDerivatives)(b.c, v.as_mut_ptr(), n),
+                        _ => (b.fmu.fmi2GetEventIndicators)(b.c, v.as_mut_ptr(), n),
+                    }
+                };
+                if st == OK {
+                    assert!(v.iter().all(|x| x.is_finite()), "seed {seed}: {v:?}");
+                } else {
+                    assert_eq!(st, ERROR, "seed {seed}");
+                    assert!(
+                        b.log().contains("not a finite number"),
+                        "seed {seed}: no reason logged"
+                    );
+                    refused_later += 1;
+                    break;
+                }
+            }
             restored += 1;
         }
         b.free_state(copy);
         assert_reset_reproduces(s, &b, &reference, &format!("seed {seed}"));
     }
-    println!("{edits} corrupted states: {refused} refused, {restored} restored");
+    println!(
+        "{edits} corrupted states: {refused} refused, {restored} restored \
+         ({refused_later} of them refused when evaluated)"
+    );
     assert!(refused > 0);
 }
