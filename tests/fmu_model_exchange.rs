@@ -1,0 +1,131 @@
+//! The valve's Model Exchange through its C API (checks shared by every FMU,
+//! `fmus/common/me_checks.rs`), at operating points that reach its modes: regulating at a
+//! high and a low inlet pressure, resting on the left stop below the spring setting, pushed
+//! against the right stop, stuck by Coulomb friction, the printed Eq. 9 and Eq. 14, chamber
+//! cavitation enabled, and water properties from the temperature.
+
+mod common;
+#[path = "../fmus/common/me_checks.rs"]
+mod me_checks;
+
+use me_checks::{Point, Start, Subject};
+
+fn subject() -> Subject<'static> {
+    let (fmu, md) = me_checks::load(&common::library_path(), env!("CARGO_MANIFEST_DIR"));
+    let p = |label, starts: &[(&'static str, Start)]| Point {
+        label,
+        starts: starts.to_vec(),
+    };
+    let pu = |x: f64| ("p_u", Start::Real(x));
+    Subject {
+        fmu,
+        md,
+        points: vec![
+            p("regulating at 14 MPa", &[pu(14.1e6)]),
+            p(
+                "regulating at 2 MPa",
+                &[pu(2.1e6), ("p_d", Start::Real(0.3e6))],
+            ),
+            p("on the left stop", &[pu(0.4e6)]),
+            p("on the right stop", &[pu(40e6)]),
+            p(
+                "stuck by friction",
+                &[pu(8e6), ("pc.F_c", Start::Real(5.0))],
+            ),
+            p(
+                "printed Eq. 9 and Eq. 14",
+                &[
+                    pu(8e6),
+                    ("model.eq9_literal", Start::Boolean(true)),
+                    ("model.eq14_literal", Start::Boolean(true)),
+                ],
+            ),
+            p(
+                "outlet below the vapour pressure, chamber cavitation",
+                &[
+                    pu(2.1e6),
+                    ("p_d", Start::Real(1000.0)),
+                    ("model.chamber_cavitation", Start::Boolean(true)),
+                ],
+            ),
+            p(
+                "chamber cavitation, water from the temperature",
+                &[
+                    pu(8e6),
+                    ("model.chamber_cavitation", Start::Boolean(true)),
+                    ("fluid.properties", Start::Integer(1)),
+                ],
+            ),
+        ],
+    }
+}
+
+#[test]
+fn declared_structure_covers_the_detected_sparsity() {
+    me_checks::declared_structure_covers_the_detected_sparsity(&subject());
+}
+
+#[test]
+fn directional_derivatives_match_central_differences() {
+    me_checks::directional_derivatives_match_central_differences(&subject());
+}
+
+#[test]
+fn serialized_states_round_trip_in_continuous_time_mode() {
+    me_checks::serialized_states_round_trip_in_continuous_time_mode(&subject());
+}
+
+#[test]
+fn bad_calls_are_refused_and_the_instance_recovers() {
+    me_checks::bad_calls_are_refused_and_the_instance_recovers(&subject());
+}
+
+#[test]
+fn random_call_sequences_follow_the_state_machine() {
+    me_checks::random_call_sequences_follow_the_state_machine(&subject(), 1000);
+}
+
+#[test]
+fn initialization_mode_gives_the_initial_values() {
+    me_checks::initialization_mode_gives_the_initial_values(&subject());
+}
+
+/// An event in which none of the valve's indicators fired (another FMU's event, in a master
+/// that integrates several) leaves a spool resting on its stop there, also when the importer
+/// hands back the position with rounding (3e-25 m instead of 0): the resting force, not the
+/// last bit of `x`, decides.
+#[test]
+fn a_resting_spool_stays_on_its_stop_through_an_event_of_another_fmu() {
+    let s = subject();
+    let me = me_checks::in_continuous_time(&s, &s.points[2]);
+    let contact = |me: &me_checks::Me<'_>| {
+        let vr = common::vr("contact");
+        let mut c = -1;
+        // SAFETY: a live instance, one value.
+        assert_eq!(
+            unsafe { (me.fmu.fmi2GetInteger)(me.c, &vr, 1, &mut c) },
+            common::OK
+        );
+        c
+    };
+    let resting = contact(&me);
+    let mut x = me.x();
+    assert_eq!(x[0], 0.0, "{}: x = {} m", s.points[2].label, x[0]);
+    x[0] = 3e-25;
+    assert_eq!(me.set_x(&x), common::OK);
+    assert_eq!(me.enter_event(), common::OK);
+    me.iterate();
+    assert_eq!(me.enter_ct(), common::OK);
+    assert_eq!(
+        contact(&me),
+        resting,
+        "the spool left its stop: {}",
+        me.log()
+    );
+    assert_eq!(me.dx()[0], 0.0);
+}
+
+#[test]
+fn corrupted_state_bytes_are_refused_or_restored_sanely() {
+    me_checks::corrupted_state_bytes_are_refused_or_restored_sanely(&subject(), 2000);
+}
