@@ -15,12 +15,17 @@ use fmi2_cs::testing::{FUNCTIONS, LoadedFmu, Recorder, callbacks, exported_symbo
 use hybrid_model::{Causality, VarInfo, VarType};
 
 /// Declares the checks every rig FMU runs as `#[test]` functions of the including test crate:
-/// the exported symbols, the GUID check, every variable read and set, and the directional
-/// derivative `d unknown / d known` at `known = value` checked against a finite difference
-/// (relative tolerance `tol`) with a step repeated from a restored FMU state. `table` is the
-/// crate's generated `fmu::table` module.
+/// the exported symbols, the GUID check, and every variable read and set (with `n` steps of
+/// `h` s between reading and setting; 50 of 1 ms unless given as `steps = (h, n)`). With
+/// `$known = value, $unknown, tol` it adds the directional derivative `d unknown / d known` at
+/// `known = value`, checked against a finite difference (relative tolerance `tol`), with a step
+/// repeated from a restored FMU state (for FMUs with an input). `table` is the crate's
+/// generated `fmu::table` module.
 macro_rules! rig_fmu_tests {
-    ($table:ident, $known:literal = $value:expr, $unknown:literal, $tol:expr) => {
+    ($table:ident) => {
+        rig_fmu_tests!($table, steps = (1e-3, 50));
+    };
+    ($table:ident, steps = ($h:expr, $n:expr)) => {
         const SUBJECT: fmu_checks::Subject = fmu_checks::Subject {
             package: env!("CARGO_PKG_NAME"),
             manifest_dir: env!("CARGO_MANIFEST_DIR"),
@@ -40,8 +45,11 @@ macro_rules! rig_fmu_tests {
 
         #[test]
         fn every_variable_can_be_read_and_set() {
-            fmu_checks::every_variable_can_be_read_and_set(&SUBJECT, 1e-3, 50);
+            fmu_checks::every_variable_can_be_read_and_set(&SUBJECT, $h, $n);
         }
+    };
+    ($table:ident, $known:literal = $value:expr, $unknown:literal, $tol:expr) => {
+        rig_fmu_tests!($table);
 
         #[test]
         fn directional_derivative_and_fmu_state() {

@@ -3,39 +3,19 @@
 //! refused at initialization with the breakpoint named, and Co-Simulation steps that land
 //! exactly on the table.
 
-// The shared macro declares the checks of FMUs with an input; this one has none.
-#[allow(unused_macros)]
+#[macro_use]
 #[path = "../../common/fmu_checks.rs"]
 mod fmu_checks;
 
 use fmi2_cs::sys;
-use fmu_checks::{Instance, Subject};
+use fmu_checks::Instance;
 use table_source::fmu::table;
 use table_source::model::vr;
 
-const SUBJECT: Subject = Subject {
-    package: env!("CARGO_PKG_NAME"),
-    manifest_dir: env!("CARGO_MANIFEST_DIR"),
-    guid: table::GUID,
-    variables: table::VARIABLES,
-};
+// A table source steps through its breakpoints: 150 steps of 10 ms.
+rig_fmu_tests!(table, steps = (1e-2, 150));
 
 const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
-
-#[test]
-fn exports_exactly_the_fmi2_functions() {
-    fmu_checks::exports_exactly_the_fmi2_functions(&SUBJECT);
-}
-
-#[test]
-fn a_wrong_guid_is_refused() {
-    fmu_checks::a_wrong_guid_is_refused(&SUBJECT);
-}
-
-#[test]
-fn every_variable_can_be_read_and_set() {
-    fmu_checks::every_variable_can_be_read_and_set(&SUBJECT, 1e-2, 150);
-}
 
 /// Sets the table `(t_i, y_i)` in initialization mode.
 fn set_table(inst: &Instance<'_>, points: &[(f64, f64)]) {
