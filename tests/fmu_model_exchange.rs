@@ -5,6 +5,7 @@
 //! cavitation enabled, and water properties from the temperature.
 
 mod common;
+#[macro_use]
 #[path = "../fmus/common/me_checks.rs"]
 mod me_checks;
 
@@ -60,35 +61,7 @@ fn subject() -> Subject<'static> {
     }
 }
 
-#[test]
-fn declared_structure_covers_the_detected_sparsity() {
-    me_checks::declared_structure_covers_the_detected_sparsity(&subject());
-}
-
-#[test]
-fn directional_derivatives_match_central_differences() {
-    me_checks::directional_derivatives_match_central_differences(&subject());
-}
-
-#[test]
-fn serialized_states_round_trip_in_continuous_time_mode() {
-    me_checks::serialized_states_round_trip_in_continuous_time_mode(&subject());
-}
-
-#[test]
-fn bad_calls_are_refused_and_the_instance_recovers() {
-    me_checks::bad_calls_are_refused_and_the_instance_recovers(&subject());
-}
-
-#[test]
-fn random_call_sequences_follow_the_state_machine() {
-    me_checks::random_call_sequences_follow_the_state_machine(&subject(), 1000);
-}
-
-#[test]
-fn initialization_mode_gives_the_initial_values() {
-    me_checks::initialization_mode_gives_the_initial_values(&subject());
-}
+me_suite!();
 
 /// An event in which none of the valve's indicators fired (another FMU's event, in a master
 /// that integrates several) leaves a spool resting on its stop there, also when the importer
@@ -123,9 +96,4 @@ fn a_resting_spool_stays_on_its_stop_through_an_event_of_another_fmu() {
         me.log()
     );
     assert_eq!(me.dx()[0], 0.0);
-}
-
-#[test]
-fn corrupted_state_bytes_are_refused_or_restored_sanely() {
-    me_checks::corrupted_state_bytes_are_refused_or_restored_sanely(&subject(), 2000);
 }

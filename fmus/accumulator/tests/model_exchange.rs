@@ -4,6 +4,7 @@
 #[allow(unused_macros)]
 #[path = "../../common/fmu_checks.rs"]
 mod fmu_checks;
+#[macro_use]
 #[path = "../../common/me_checks.rs"]
 mod me_checks;
 
@@ -47,37 +48,4 @@ fn subject() -> Subject<'static> {
     }
 }
 
-#[test]
-fn declared_structure_covers_the_detected_sparsity() {
-    me_checks::declared_structure_covers_the_detected_sparsity(&subject());
-}
-
-#[test]
-fn directional_derivatives_match_central_differences() {
-    me_checks::directional_derivatives_match_central_differences(&subject());
-}
-
-#[test]
-fn serialized_states_round_trip_in_continuous_time_mode() {
-    me_checks::serialized_states_round_trip_in_continuous_time_mode(&subject());
-}
-
-#[test]
-fn bad_calls_are_refused_and_the_instance_recovers() {
-    me_checks::bad_calls_are_refused_and_the_instance_recovers(&subject());
-}
-
-#[test]
-fn random_call_sequences_follow_the_state_machine() {
-    me_checks::random_call_sequences_follow_the_state_machine(&subject(), 1000);
-}
-
-#[test]
-fn initialization_mode_gives_the_initial_values() {
-    me_checks::initialization_mode_gives_the_initial_values(&subject());
-}
-
-#[test]
-fn corrupted_state_bytes_are_refused_or_restored_sanely() {
-    me_checks::corrupted_state_bytes_are_refused_or_restored_sanely(&subject(), 2000);
-}
+me_suite!();
