@@ -2,7 +2,7 @@
 //! the library loaded with `dlopen`, an instance of type `fmi2ModelExchange`, and the
 //! variables, states and `<ModelStructure>` read from the FMU's own `modelDescription.xml`
 //! (through `fmi2_build`, never a hand-made list). The valve's `tests/fmu_model_exchange.rs`
-//! and each rig FMU's `tests/model_exchange.rs` include this file (`#[path]`) and call its
+//! and each rig FMU's `tests/fmu.rs` include this file (`#[path]`) and call its
 //! checks with their own [`Subject`]:
 //!
 //! * [`declared_structure_covers_the_detected_sparsity`] perturbs every state and input at
