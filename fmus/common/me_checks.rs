@@ -42,40 +42,23 @@
 #[allow(unused_macros)]
 macro_rules! me_suite {
     () => {
-        #[test]
-        fn declared_structure_covers_the_detected_sparsity() {
-            me_checks::declared_structure_covers_the_detected_sparsity(&subject());
-        }
-
-        #[test]
-        fn directional_derivatives_match_central_differences() {
-            me_checks::directional_derivatives_match_central_differences(&subject());
-        }
-
-        #[test]
-        fn serialized_states_round_trip_in_continuous_time_mode() {
-            me_checks::serialized_states_round_trip_in_continuous_time_mode(&subject());
-        }
-
-        #[test]
-        fn bad_calls_are_refused_and_the_instance_recovers() {
-            me_checks::bad_calls_are_refused_and_the_instance_recovers(&subject());
-        }
-
-        #[test]
-        fn random_call_sequences_follow_the_state_machine() {
-            me_checks::random_call_sequences_follow_the_state_machine(&subject(), 1000);
-        }
-
-        #[test]
-        fn initialization_mode_gives_the_initial_values() {
-            me_checks::initialization_mode_gives_the_initial_values(&subject());
-        }
-
-        #[test]
-        fn corrupted_state_bytes_are_refused_or_restored_sanely() {
-            me_checks::corrupted_state_bytes_are_refused_or_restored_sanely(&subject(), 2000);
-        }
+        me_suite!(@tests
+            declared_structure_covers_the_detected_sparsity(),
+            directional_derivatives_match_central_differences(),
+            serialized_states_round_trip_in_continuous_time_mode(),
+            bad_calls_are_refused_and_the_instance_recovers(),
+            random_call_sequences_follow_the_state_machine(1000),
+            initialization_mode_gives_the_initial_values(),
+            corrupted_state_bytes_are_refused_or_restored_sanely(2000),
+        );
+    };
+    (@tests $($check:ident($($arg:expr)?)),* $(,)?) => {
+        $(
+            #[test]
+            fn $check() {
+                me_checks::$check(&subject() $(, $arg)?);
+            }
+        )*
     };
 }
 

@@ -418,6 +418,17 @@ impl<'a> Runner<'a> {
         );
     }
 
+    /// [`Self::call`] for a call after which the state machine stays where it was.
+    fn same(
+        &mut self,
+        f: Func,
+        desc: String,
+        refused: bool,
+        body: impl FnOnce(&mut Fmu) -> Status,
+    ) -> Status {
+        self.call(f, desc, refused, Next::Same, body)
+    }
+
     /// Runs one API call `body` of function `f` with all per-call checks. `refused`: the
     /// arguments are such that the layer must refuse them. Returns the status.
     fn call(
@@ -721,13 +732,9 @@ impl<'a> Runner<'a> {
             25 => self.set_input_derivatives(),
             26 => self.get_output_derivatives(),
             27 => {
-                self.call(
-                    Func::CancelStep,
-                    "fmi2CancelStep".into(),
-                    true,
-                    Next::Same,
-                    |i| i.cancel_step(),
-                );
+                self.same(Func::CancelStep, "fmi2CancelStep".into(), true, |i| {
+                    i.cancel_step()
+                });
             }
             28 => self.status_query(),
             29 => self.replay(),
@@ -774,11 +781,10 @@ impl<'a> Runner<'a> {
         let refused = !start.is_finite()
             || tol.is_some_and(|t| !(t.is_finite() && t > 0.0))
             || stop.is_some_and(|s| !(s.is_finite() && s >= start));
-        self.call(
+        self.same(
             Func::SetupExperiment,
             format!("fmi2SetupExperiment(tol {tol:?}, start {start:?}, stop {stop:?})"),
             refused,
-            Next::Same,
             |i| i.setup_experiment(tol, start, stop),
         );
     }
@@ -810,20 +816,18 @@ impl<'a> Runner<'a> {
         if self.inst.machine_state() != MachineState::Instantiated {
             return;
         }
-        self.call(
+        self.same(
             Func::SetupExperiment,
             "fmi2SetupExperiment(None, 0, None)".into(),
             false,
-            Next::Same,
             |i| i.setup_experiment(None, 0.0, None),
         );
         for vr in Self::inputs() {
             let x = self.input_value(vr);
-            self.call(
+            self.same(
                 Func::SetReal,
                 format!("fmi2SetReal(vr {vr} = {x:?})"),
                 false,
-                Next::Same,
                 |i| i.set_real(&[vr], &[x]),
             );
         }
@@ -850,11 +854,10 @@ impl<'a> Runner<'a> {
             values.pop();
             refused = true;
         }
-        self.call(
+        self.same(
             Func::SetReal,
             format!("fmi2SetReal({vrs:?} = {values:?})"),
             refused,
-            Next::Same,
             |i| i.set_real(&vrs, &values),
         );
     }
@@ -868,11 +871,10 @@ impl<'a> Runner<'a> {
         };
         let state = self.inst.machine_state();
         let refused = v.is_none_or(|v| !settable(v, state) || !in_range(v, x));
-        self.call(
+        self.same(
             Func::SetReal,
             format!("fmi2SetReal(vr {vr} = {x:?})"),
             refused,
-            Next::Same,
             |i| i.set_real(&[vr], &[x]),
         );
     }
@@ -885,11 +887,10 @@ impl<'a> Runner<'a> {
             .iter()
             .any(|&vr| find(VarType::Real, vr).is_none_or(|v| !readable(v, state)));
         let mut values = vec![0.0; n];
-        let status = self.call(
+        let status = self.same(
             Func::GetReal,
             format!("fmi2GetReal({vrs:?})"),
             refused,
-            Next::Same,
             |i| i.get_real(&vrs, &mut values),
         );
         if status == Status::Ok {
@@ -902,7 +903,7 @@ impl<'a> Runner<'a> {
         let vrs: Vec<u32> = real_outputs().map(|v| v.vr).collect();
         let mut values = vec![0.0; vrs.len()];
         let refused = self.inst.machine_state() == MachineState::Instantiated;
-        let status = self.call(Func::GetReal, desc.to_owned(), refused, Next::Same, |i| {
+        let status = self.same(Func::GetReal, desc.to_owned(), refused, |i| {
             i.get_real(&vrs, &mut values)
         });
         (status == Status::Ok).then(|| {
@@ -930,11 +931,10 @@ impl<'a> Runner<'a> {
         let refused = v.is_none_or(|v| {
             !(settable(v, state) && f64::from(x) >= v.min && f64::from(x) <= v.max)
         });
-        self.call(
+        self.same(
             Func::SetInteger,
             format!("fmi2SetInteger(vr {vr} = {x})"),
             refused,
-            Next::Same,
             |i| i.set_integer(&[vr], &[x]),
         );
     }
@@ -944,11 +944,10 @@ impl<'a> Runner<'a> {
         let state = self.inst.machine_state();
         let refused = find(VarType::Integer, vr).is_none_or(|v| !readable(v, state));
         let mut x = [0];
-        let status = self.call(
+        let status = self.same(
             Func::GetInteger,
             format!("fmi2GetInteger(vr {vr})"),
             refused,
-            Next::Same,
             |i| i.get_integer(&[vr], &mut x),
         );
         if status == Status::Ok
@@ -967,11 +966,10 @@ impl<'a> Runner<'a> {
         let x = self.src.bool();
         let state = self.inst.machine_state();
         let refused = find(VarType::Boolean, vr).is_none_or(|v| !settable(v, state));
-        self.call(
+        self.same(
             Func::SetBoolean,
             format!("fmi2SetBoolean(vr {vr} = {x})"),
             refused,
-            Next::Same,
             |i| i.set_boolean(&[vr], &[x]),
         );
     }
@@ -981,11 +979,10 @@ impl<'a> Runner<'a> {
         let state = self.inst.machine_state();
         let refused = find(VarType::Boolean, vr).is_none_or(|v| !readable(v, state));
         let mut x = [false];
-        self.call(
+        self.same(
             Func::GetBoolean,
             format!("fmi2GetBoolean(vr {vr})"),
             refused,
-            Next::Same,
             |i| i.get_boolean(&[vr], &mut x),
         );
     }
@@ -997,19 +994,17 @@ impl<'a> Runner<'a> {
         let refused = vrs.iter().any(|&vr| find(VarType::String, vr).is_none());
         if self.src.bool() {
             let values = vec!["x"; n];
-            self.call(
+            self.same(
                 Func::SetString,
                 format!("fmi2SetString({vrs:?})"),
                 refused,
-                Next::Same,
                 |i| i.set_string(&vrs, &values),
             );
         } else {
-            self.call(
+            self.same(
                 Func::GetString,
                 format!("fmi2GetString({vrs:?})"),
                 refused,
-                Next::Same,
                 |i| i.get_string(&vrs),
             );
         }
@@ -1090,11 +1085,10 @@ impl<'a> Runner<'a> {
 
     fn get_state(&mut self) {
         let mut got = None;
-        self.call(
+        self.same(
             Func::GetState,
             "fmi2GetFMUstate".into(),
             false,
-            Next::Same,
             |i| match i.get_fmu_state() {
                 Ok(s) => {
                     got = Some(s);
@@ -1144,11 +1138,10 @@ impl<'a> Runner<'a> {
         let k = self.src.u8() as usize % self.saved.len();
         let s = self.saved[k].clone();
         let mut bytes = Vec::new();
-        let status = self.call(
+        let status = self.same(
             Func::Serialize,
             format!("fmi2SerializeFMUstate(#{k})"),
             false,
-            Next::Same,
             |i| match i.serialize_fmu_state(&s) {
                 Ok(b) => {
                     bytes = b;
@@ -1161,11 +1154,10 @@ impl<'a> Runner<'a> {
             return;
         }
         let mut back = None;
-        let status = self.call(
+        let status = self.same(
             Func::Deserialize,
             format!("fmi2DeSerializeFMUstate({} genuine bytes)", bytes.len()),
             false,
-            Next::Same,
             |i| match i.deserialize_fmu_state(&bytes) {
                 Ok(s) => {
                     back = Some(s);
@@ -1213,11 +1205,10 @@ impl<'a> Runner<'a> {
                 "empty".to_owned()
             }
         };
-        self.call(
+        self.same(
             Func::Deserialize,
             format!("fmi2DeSerializeFMUstate({} bytes: {what})", bad.len()),
             true,
-            Next::Same,
             |i| i.deserialize_fmu_state(&bad).err().unwrap_or(Status::Ok),
         );
     }
@@ -1227,11 +1218,10 @@ impl<'a> Runner<'a> {
         let n = self.src.u8() as usize;
         let bytes = self.src.bytes(n).to_vec();
         let mut got = None;
-        let status = self.call(
+        let status = self.same(
             Func::Deserialize,
             format!("fmi2DeSerializeFMUstate({} program bytes)", bytes.len()),
             false,
-            Next::Same,
             |i| match i.deserialize_fmu_state(&bytes) {
                 Ok(s) => {
                     got = Some(s);
@@ -1262,11 +1252,10 @@ impl<'a> Runner<'a> {
                 refused = true;
             }
         }
-        self.call(
+        self.same(
             Func::SetDebugLogging,
             format!("fmi2SetDebugLogging({on}, {cats:?})"),
             refused,
-            Next::Same,
             |i| i.set_debug_logging(on, &cats),
         );
     }
@@ -1308,11 +1297,10 @@ impl<'a> Runner<'a> {
                 })
         });
         let mut out = vec![0.0; nu];
-        let status = self.call(
+        let status = self.same(
             Func::Directional,
             format!("fmi2GetDirectionalDerivative({unknowns:?} by {knowns:?}, seed {seeds:?})"),
             bad_unknown || bad_known,
-            Next::Same,
             |i| i.get_directional_derivative(&unknowns, &knowns, &seeds, &mut out),
         );
         if status == Status::Ok {
@@ -1346,11 +1334,10 @@ impl<'a> Runner<'a> {
             orders.push(order);
             values.push(x);
         }
-        let status = self.call(
+        let status = self.same(
             Func::SetInputDerivatives,
             format!("fmi2SetRealInputDerivatives({vrs:?}, orders {orders:?}, {values:?})"),
             refused,
-            Next::Same,
             |i| i.set_real_input_derivatives(&vrs, &orders, &values),
         );
         if status == Status::Ok && self.src.bool() {
@@ -1371,11 +1358,10 @@ impl<'a> Runner<'a> {
             o < 1 || find(VarType::Real, vr).is_none_or(|v| v.causality != Causality::Output)
         });
         let mut out = vec![0.0; n];
-        let status = self.call(
+        let status = self.same(
             Func::GetOutputDerivatives,
             format!("fmi2GetRealOutputDerivatives({vrs:?}, orders {orders:?})"),
             refused,
-            Next::Same,
             |i| i.get_real_output_derivatives(&vrs, &orders, &mut out),
         );
         if status == Status::Ok {
@@ -1399,22 +1385,16 @@ impl<'a> Runner<'a> {
         ][self.src.u8() as usize % 5];
         let mut real = None;
         let before = self.inst.machine_state();
-        let status = self.call(
-            f,
-            format!("{}(kind {kind})", f.c_name()),
-            false,
-            Next::Same,
-            |i| {
-                let r = match f {
-                    Func::GetStatus => i.get_status(kind).map(|_| ()),
-                    Func::GetRealStatus => i.get_real_status(kind).map(|x| real = Some(x)),
-                    Func::GetIntegerStatus => i.get_integer_status(kind).map(|_| ()),
-                    Func::GetBooleanStatus => i.get_boolean_status(kind).map(|_| ()),
-                    _ => i.get_string_status(kind),
-                };
-                r.err().unwrap_or(Status::Ok)
-            },
-        );
+        let status = self.same(f, format!("{}(kind {kind})", f.c_name()), false, |i| {
+            let r = match f {
+                Func::GetStatus => i.get_status(kind).map(|_| ()),
+                Func::GetRealStatus => i.get_real_status(kind).map(|x| real = Some(x)),
+                Func::GetIntegerStatus => i.get_integer_status(kind).map(|_| ()),
+                Func::GetBooleanStatus => i.get_boolean_status(kind).map(|_| ()),
+                _ => i.get_string_status(kind),
+            };
+            r.err().unwrap_or(Status::Ok)
+        });
         let supported = matches!(
             (f, kind),
             (Func::GetStatus, sys::fmi2StatusKind_fmi2DoStepStatus)
