@@ -160,6 +160,23 @@ pub const CASES: &[Case] = &[
         outputs: &["p", "vol_stored", "vol_in", "vol_out", "V_gas", "C"],
         output_every: 1,
     },
+    Case {
+        fmu: "HydraulicLine",
+        name: "HydraulicLine",
+        summary: "The default 1 m hose closed at end 2 (q2 = 0) while 10 L/min are delivered into \
+                  end 1 from 0 s: the pressure wave reaches end 2 after T = 1.05 ms, doubles \
+                  there on reflection, and the pressures rise by 2 Zc q every round trip (about 4 MPa).",
+        settings: Settings {
+            start: 0.0,
+            stop: 0.01,
+            step: 1e-5,
+            rel_tol: 1e-6,
+        },
+        input_names: &["q1", "q2"],
+        input_rows: &[&[0.0, 10.0 / 60_000.0, 0.0], &[0.01, 10.0 / 60_000.0, 0.0]],
+        outputs: &["c1", "c2", "p1", "p2", "Zc1"],
+        output_every: 1,
+    },
 ];
 
 /// The cases of the FMU with this model identifier.

@@ -19,4 +19,5 @@ pub const FMUS: &[FmuSpec] = &[
     FmuSpec { package: "piston-pump", dir: "fmus/piston-pump", docs: "fmus/piston-pump/documentation.md" },
     FmuSpec { package: "needle-valve", dir: "fmus/needle-valve", docs: "fmus/needle-valve/documentation.md" },
     FmuSpec { package: "accumulator", dir: "fmus/accumulator", docs: "fmus/accumulator/documentation.md" },
+    FmuSpec { package: "hydraulic-line", dir: "fmus/hydraulic-line", docs: "fmus/hydraulic-line/documentation.md" },
 ];

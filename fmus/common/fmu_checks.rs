@@ -18,9 +18,20 @@ use hybrid_model::{Causality, VarInfo, VarType};
 /// the exported symbols, the GUID check, every variable read and set, and the directional
 /// derivative `d unknown / d known` at `known = value` checked against a finite difference
 /// (relative tolerance `tol`) with a step repeated from a restored FMU state. `table` is the
-/// crate's generated `fmu::table` module.
+/// crate's generated `fmu::table` module. With `table` alone (an FMU without directional
+/// derivatives) the first three.
 macro_rules! rig_fmu_tests {
     ($table:ident, $known:literal = $value:expr, $unknown:literal, $tol:expr) => {
+        rig_fmu_tests!($table);
+
+        #[test]
+        fn directional_derivative_and_fmu_state() {
+            fmu_checks::derivatives_and_states_through_the_c_abi(
+                &SUBJECT, $known, $value, $unknown, $tol,
+            );
+        }
+    };
+    ($table:ident) => {
         const SUBJECT: fmu_checks::Subject = fmu_checks::Subject {
             package: env!("CARGO_PKG_NAME"),
             manifest_dir: env!("CARGO_MANIFEST_DIR"),
@@ -41,13 +52,6 @@ macro_rules! rig_fmu_tests {
         #[test]
         fn every_variable_can_be_read_and_set() {
             fmu_checks::every_variable_can_be_read_and_set(&SUBJECT, 1e-3, 50);
-        }
-
-        #[test]
-        fn directional_derivative_and_fmu_state() {
-            fmu_checks::derivatives_and_states_through_the_c_abi(
-                &SUBJECT, $known, $value, $unknown, $tol,
-            );
         }
     };
 }
