@@ -20,4 +20,8 @@ pub const FMUS: &[FmuSpec] = &[
     FmuSpec { package: "needle-valve", dir: "fmus/needle-valve", docs: "fmus/needle-valve/documentation.md" },
     FmuSpec { package: "accumulator", dir: "fmus/accumulator", docs: "fmus/accumulator/documentation.md" },
     FmuSpec { package: "hydraulic-line", dir: "fmus/hydraulic-line", docs: "fmus/hydraulic-line/documentation.md" },
+    FmuSpec { package: "pc-valve-q", dir: "fmus/pc-valve-q", docs: "fmus/pc-valve-q/documentation.md" },
+    FmuSpec { package: "piston-pump-q", dir: "fmus/piston-pump-q", docs: "fmus/piston-pump-q/documentation.md" },
+    FmuSpec { package: "needle-valve-q", dir: "fmus/needle-valve-q", docs: "fmus/needle-valve-q/documentation.md" },
+    FmuSpec { package: "accumulator-q", dir: "fmus/accumulator-q", docs: "fmus/accumulator-q/documentation.md" },
 ];

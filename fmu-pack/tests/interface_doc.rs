@@ -35,6 +35,12 @@ struct Row {
     unit: String,
 }
 
+/// The sentence with which a variant's section names the FMU whose table holds its other
+/// variables: "Every other variable is that of `<modelName>`".
+const VARIANT_MARKER: &str = "Every other variable is that of ";
+/// The key under which a section records that FMU (not a variable name).
+const BASE_KEY: &str = " base";
+
 /// The page's rows per `## <modelName>` section: variable name -> row.
 fn documented() -> BTreeMap<String, BTreeMap<String, Row>> {
     let text =
@@ -45,6 +51,17 @@ fn documented() -> BTreeMap<String, BTreeMap<String, Row>> {
         if let Some(h) = line.strip_prefix("## ") {
             section = Some(h.trim().to_owned());
             continue;
+        }
+        // A variant's section lists what differs and names its model's section for the rest.
+        if let (Some(sec), Some(rest)) = (&section, line.split(VARIANT_MARKER).nth(1)) {
+            if let Some(base) = rest.split('`').nth(1) {
+                out.entry(sec.clone())
+                    .or_default()
+                    .insert(BASE_KEY.to_owned(), Row {
+                        causality: base.to_owned(),
+                        unit: String::new(),
+                    });
+            }
         }
         let (Some(sec), Some(row)) = (&section, line.strip_prefix('|')) else {
             continue;
@@ -93,7 +110,11 @@ fn every_variable_is_documented_with_its_causality_and_unit() {
             if matches!(v.causality, Causality::Local | Causality::Independent) {
                 continue;
             }
-            let row = table.get(&v.name).unwrap_or_else(|| {
+            let base = table
+                .get(BASE_KEY)
+                .and_then(|b| doc.get(&b.causality))
+                .and_then(|t| t.get(&v.name));
+            let row = table.get(&v.name).or(base).unwrap_or_else(|| {
                 panic!(
                     "docs/INTERFACE.md, {}: `{}` is missing",
                     md.model_name, v.name
@@ -109,7 +130,7 @@ fn every_variable_is_documented_with_its_causality_and_unit() {
                 md.model_name, v.name
             );
         }
-        for name in table.keys() {
+        for name in table.keys().filter(|k| *k != BASE_KEY) {
             assert!(
                 md.variable(name).is_some(),
                 "docs/INTERFACE.md, {}: `{name}` is not a variable of the FMU",

@@ -170,6 +170,18 @@ impl<'a> Instance<'a> {
         unsafe { (self.fmu.fmi2SetReal)(self.c, &vr, 1, &x) }
     }
 
+    pub fn get_integer(&self, vr: u32) -> (sys::fmi2Status, sys::fmi2Integer) {
+        let mut i: sys::fmi2Integer = -1;
+        // SAFETY: as above.
+        let s = unsafe { (self.fmu.fmi2GetInteger)(self.c, &vr, 1, &mut i) };
+        (s, i)
+    }
+
+    pub fn set_integer(&self, vr: u32, i: sys::fmi2Integer) -> sys::fmi2Status {
+        // SAFETY: as above.
+        unsafe { (self.fmu.fmi2SetInteger)(self.c, &vr, 1, &i) }
+    }
+
     pub fn get_boolean(&self, vr: u32) -> (sys::fmi2Status, sys::fmi2Boolean) {
         let mut b: sys::fmi2Boolean = -1;
         // SAFETY: as above.
@@ -264,6 +276,10 @@ pub fn every_variable_can_be_read_and_set(s: &Subject, h: f64, steps: usize) {
                     );
                     assert!(x.is_finite(), "{phase}: {} = {x}", v.name);
                 }
+                VarType::Integer => {
+                    let (st, _) = inst.get_integer(v.vr);
+                    assert_eq!(st, OK, "{phase}: reading {} failed", v.name);
+                }
                 VarType::Boolean => {
                     let (st, b) = inst.get_boolean(v.vr);
                     assert_eq!(st, OK, "{phase}: reading {} failed", v.name);
@@ -276,6 +292,7 @@ pub fn every_variable_can_be_read_and_set(s: &Subject, h: f64, steps: usize) {
     read_all("initialization mode");
     let write_back = |inst: &Instance<'_>, v: &VarInfo| match v.ty {
         VarType::Real => inst.set_real(v.vr, inst.get_real(v.vr).1),
+        VarType::Integer => inst.set_integer(v.vr, inst.get_integer(v.vr).1),
         _ => inst.set_boolean(v.vr, inst.get_boolean(v.vr).1),
     };
     let (settable, fixed): (Vec<&VarInfo>, Vec<&VarInfo>) = s
