@@ -17,7 +17,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HydraulicLine"
-  guid="{8af1d8fd-888d-8d1a-8466-d05beb1387e3}"
+  guid="{8cad30cd-bcf6-8611-a255-d260772c5a95}"
   description="Hydraulic line (hose or pipe) as a transmission-line (TLM) element: a lossless wave delay T = L / a with the laminar resistance lumped in halves at both ends; C-type ends (outputs the wave variable c and the characteristic impedance Zc, inputs the flow q delivered into the line)"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -186,47 +186,53 @@
       <Boolean start="true"/>
     </ScalarVariable>
 
-    <!-- ================= fluid. (1100..) ================= -->
     <!-- 13 -->
+    <ScalarVariable name="line.tau" valueReference="1004" causality="parameter" variability="fixed" initial="exact"
+        description="Time constant of the wave attenuation: each wave passes a first-order low-pass on its way through the line (the hose wall's viscoelastic damping, which grows with frequency; a steady flow is not changed); 0: no attenuation">
+      <Real declaredType="Time" start="0" min="0"/>
+    </ScalarVariable>
+
+    <!-- ================= fluid. (1100..) ================= -->
+    <!-- 14 -->
     <ScalarVariable name="fluid.rho" valueReference="1100" causality="parameter" variability="fixed" initial="exact"
         description="Density of the water (27.5 degC, as the PC valve FMU) (must be positive)">
       <Real declaredType="Density" start="996.4"/>
     </ScalarVariable>
-    <!-- 14 -->
+    <!-- 15 -->
     <ScalarVariable name="fluid.mu" valueReference="1101" causality="parameter" variability="fixed" initial="exact"
         description="Dynamic viscosity of the water (27.5 degC, as the PC valve FMU), for the laminar friction">
       <Real declaredType="Viscosity" start="0.841e-3" min="0"/>
     </ScalarVariable>
 
     <!-- ================= init. (1200..) ================= -->
-    <!-- 15 -->
+    <!-- 16 -->
     <ScalarVariable name="init.p" valueReference="1200" causality="parameter" variability="fixed" initial="exact"
         description="Pressure at end 1 at the start, absolute; the line starts in the steady state with the flow init.q">
       <Real declaredType="Pressure" start="101325" min="0"/>
     </ScalarVariable>
-    <!-- 16 -->
+    <!-- 17 -->
     <ScalarVariable name="init.q" valueReference="1201" causality="parameter" variability="fixed" initial="exact"
         description="Steady flow from end 1 to end 2 at the start (q1 = -q2 = init.q before the first step)">
       <Real declaredType="VolumeFlowRate" start="0" min="-1" max="1"/>
     </ScalarVariable>
 
     <!-- ================= calculated parameters (1300..) ================= -->
-    <!-- 17 -->
+    <!-- 18 -->
     <ScalarVariable name="a" valueReference="1300" causality="calculatedParameter" variability="fixed" initial="calculated"
         description="Wave speed, sqrt(line.beta_eff / fluid.rho)">
       <Real declaredType="Velocity"/>
     </ScalarVariable>
-    <!-- 18 -->
+    <!-- 19 -->
     <ScalarVariable name="T" valueReference="1301" causality="calculatedParameter" variability="fixed" initial="calculated"
         description="Wave delay, line.L / a: the longest communication step the line takes (a longer one is discarded)">
       <Real declaredType="Time"/>
     </ScalarVariable>
-    <!-- 19 -->
+    <!-- 20 -->
     <ScalarVariable name="Zc" valueReference="1302" causality="calculatedParameter" variability="fixed" initial="calculated"
         description="Characteristic impedance of the lossless line, rho a / A with A = pi d^2 / 4">
       <Real declaredType="Impedance"/>
     </ScalarVariable>
-    <!-- 20 -->
+    <!-- 21 -->
     <ScalarVariable name="R" valueReference="1303" causality="calculatedParameter" variability="fixed" initial="calculated"
         description="Laminar resistance of the whole line, 128 mu L / (pi d^4) (0 without friction)">
       <Real declaredType="Impedance"/>
@@ -250,10 +256,10 @@
       <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
-      <Unknown index="17"/>
       <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
+      <Unknown index="21"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

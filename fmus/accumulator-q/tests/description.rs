@@ -14,7 +14,11 @@ fn model_description_is_derived_from_the_models() {
             base_path: "fmus/accumulator/modelDescription.xml",
             crate_dir: "accumulator-q",
             ports: accumulator_q::PORTS,
-            port_descriptions: &[" (the line from the pump)", " (the line to the test valve)", " (the line to the bypass needle valve)"],
+            port_descriptions: &[
+                " (the line from the pump)",
+                " (the line to the test valve)",
+                " (the line to the bypass needle valve)",
+            ],
         },
     );
 }

@@ -42,7 +42,10 @@ fn the_node_fills_through_its_ports() {
     }
     let stored = sim.get_real(vr::vol_stored).unwrap();
     assert!(delivered > 0.0);
-    assert!((stored / delivered - 1.0).abs() < 1e-6, "{stored} vs {delivered}");
+    assert!(
+        (stored / delivered - 1.0).abs() < 1e-6,
+        "{stored} vs {delivered}"
+    );
     // The other ports saw the rising node pressure as outflows into their lines.
     assert!(sim.get_real(port_vr::VALVE_Q).unwrap() > 0.0);
 }

@@ -72,6 +72,8 @@ pub struct LineParams {
     pub beta_eff: f64,
     /// Whether the line has laminar friction.
     pub friction: bool,
+    /// Time constant of the wave attenuation, s (0: none).
+    pub tau: f64,
 }
 
 /// Fluid properties (`fluid.`).
@@ -182,6 +184,12 @@ impl Derived {
                 ));
             }
         }
+        if !(p.line.tau.is_finite() && p.line.tau >= 0.0) {
+            return Err(format!(
+                "invalid parameter: line.tau = {} s must not be negative",
+                p.line.tau
+            ));
+        }
         if !(p.fluid.mu.is_finite() && p.fluid.mu >= 0.0) {
             return Err(format!(
                 "invalid parameter: fluid.mu = {} Pa.s must not be negative",
@@ -238,6 +246,10 @@ pub struct Line {
     w_init: [f64; 2],
     /// Samples `[t, w1, w2]` in time order from the start on, the oldest still needed first.
     history: VecDeque<Sample>,
+    /// With attenuation: the attenuated waves `[c1, c2]` at `t_filter`, Pa.
+    filtered: [f64; 2],
+    /// Time of `filtered`, s (the start of the current step).
+    t_filter: f64,
 }
 
 impl Line {
@@ -283,10 +295,62 @@ impl Line {
         [a[1] + theta * (b[1] - a[1]), a[2] + theta * (b[2] - a[2])]
     }
 
-    /// The wave variables `[c1, c2]` at time `t_s`, Pa: `c1(t) = w2(t - T)`, `c2(t) = w1(t - T)`.
-    pub fn waves(&self, t_s: f64) -> [f64; 2] {
+    /// The waves arriving at the ends before attenuation, `[w2(t - T), w1(t - T)]` at `t_s`, Pa.
+    fn arriving(&self, t_s: f64) -> [f64; 2] {
         let [w1, w2] = self.waves_at(t_s - self.vars.params.T);
         [w2, w1]
+    }
+
+    /// The times in `(from, to)` where the arriving waves change slope (the stored samples and
+    /// the start, one delay later), in order; those within the time tolerance of `from` or `to`
+    /// are `from` or `to` (a segment of rounding length would divide by it).
+    fn breakpoints(&self, from: f64, to: f64) -> impl Iterator<Item = f64> + '_ {
+        let t_delay = self.vars.params.T;
+        let tol = STEP_TOLERANCE * t_delay;
+        std::iter::once(self.t_start)
+            .chain(self.history.iter().map(|s| s[0]))
+            .map(move |t| t + t_delay)
+            .filter(move |&t| t > from + tol && t < to - tol)
+    }
+
+    /// The wave variables `[c1, c2]` at time `t_s`, Pa: `c1(t) = w2(t - T)`, `c2(t) = w1(t - T)`,
+    /// each through the first-order low-pass of time constant `line.tau` when it is positive.
+    /// The low-pass is integrated exactly along the arriving waves, which are linear between
+    /// breakpoints, so its result does not depend on the communication step.
+    pub fn waves(&self, t_s: f64) -> [f64; 2] {
+        let tau = self.vars.params.line.tau;
+        if tau == 0.0 {
+            return self.arriving(t_s);
+        }
+        let mut y = self.filtered;
+        let mut s0 = self.t_filter;
+        let mut x0 = self.arriving(s0);
+        let ends: Vec<f64> = self.breakpoints(s0, t_s).chain([t_s]).collect();
+        let tol = STEP_TOLERANCE * self.vars.params.T;
+        for s1 in ends {
+            if s1 <= s0 + tol {
+                continue;
+            }
+            // The arriving wave just before s1 (a jump at the start is taken after it).
+            let x1 = self.arriving_before(s1);
+            let decay = (-(s1 - s0) / tau).exp();
+            for i in 0..2 {
+                let slope = (x1[i] - x0[i]) / (s1 - s0);
+                y[i] = x1[i] - tau * slope + (y[i] - x0[i] + tau * slope) * decay;
+            }
+            s0 = s1;
+            x0 = self.arriving(s1);
+        }
+        y
+    }
+
+    /// The arriving waves just before `t_s` (the left limit at the start's jump), Pa.
+    fn arriving_before(&self, t_s: f64) -> [f64; 2] {
+        let tol = STEP_TOLERANCE * self.vars.params.T;
+        if (t_s - self.vars.params.T - self.t_start).abs() <= tol {
+            return [self.w_init[1], self.w_init[0]];
+        }
+        self.arriving(t_s)
     }
 
     /// The inputs in the order of [`HybridModel::INPUTS`].
@@ -306,6 +370,8 @@ impl HybridModel<0> for Line {
             t_start: 0.0,
             w_init: [0.0; 2],
             history: VecDeque::new(),
+            filtered: [0.0; 2],
+            t_filter: 0.0,
         }
     }
 
@@ -320,6 +386,8 @@ impl HybridModel<0> for Line {
         self.w_init = d.steady_waves(p.init.p, p.init.q);
         self.t_start = t0_s;
         self.history.clear();
+        self.filtered = [self.w_init[1], self.w_init[0]];
+        self.t_filter = t0_s;
         Ok([])
     }
 
@@ -331,8 +399,13 @@ impl HybridModel<0> for Line {
             return Err("the calculated parameters do not follow from the parameters".into());
         }
         let finite = self.history.iter().flatten().all(|x| x.is_finite())
-            && self.w_init.iter().all(|x| x.is_finite())
-            && self.t_start.is_finite();
+            && self
+                .w_init
+                .iter()
+                .chain(&self.filtered)
+                .all(|x| x.is_finite())
+            && self.t_start.is_finite()
+            && self.t_filter.is_finite();
         let ordered = self
             .history
             .iter()
@@ -388,6 +461,8 @@ impl HybridModel<0> for Line {
         }
         let u = Self::inputs_of(at.u);
         let [c1, c2] = self.waves(at.t);
+        self.filtered = [c1, c2];
+        self.t_filter = at.t;
         let sample = [at.t, c1 + 2.0 * d.Zc * u.q1, c2 + 2.0 * d.Zc * u.q2];
         let tol = STEP_TOLERANCE * d.T;
         while self.history.back().is_some_and(|s| s[0] >= at.t - tol) {

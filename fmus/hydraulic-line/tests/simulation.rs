@@ -3,8 +3,9 @@
 //! relation `p = c + Zc q` as a Q-type component does: a pressure step travels in `T` and
 //! doubles at a closed end; a steady flow through the line is the Hagen-Poiseuille law; the
 //! energy balance of a lossless line closes, and that of a lossy one closes with the dissipated
-//! energy; bad parameters and too long steps are refused with the parameter named; state bytes
-//! continue the run exactly.
+//! energy; an attenuated wave arrives through its low-pass whatever the step; bad parameters
+//! and too long steps are refused with the parameter named; state bytes continue the run
+//! exactly.
 
 use std::f64::consts::PI;
 
@@ -143,22 +144,26 @@ fn steady_flow_is_the_laminar_friction_law() {
         (vr::fluid_mu, mu),
         (vr::line_beta_eff, 1e9),
     ];
-    let mut sim = line(&params, true);
+    let sim = line(&params, true);
     let r = 128.0 * mu * l / (PI * d.powi(4));
     assert!(r > 4.0 * sim.model().params().Zc);
     let t_delay = sim.model().params().T;
     let (pa, pb) = (P0 + 3e6, P0);
-    let pts = run(&mut sim, t_delay / 2.0, 400, |_| {
-        (End::Pressure(pa), End::Pressure(pb))
-    });
-    let [_, p1, q1, p2, q2] = *pts.last().unwrap();
     let q = (pa - pb) / r;
-    assert!(
-        (q1 / q - 1.0).abs() < 1e-9,
-        "q1 = {q1}, Hagen-Poiseuille {q}"
-    );
-    assert!((q2 / q + 1.0).abs() < 1e-9, "q2 = {q2}");
-    assert!((p1 - pa).abs() < 1e-3 && (p2 - pb).abs() < 1e-3);
+    // With and without attenuation of the waves (which leaves a steady flow alone).
+    for tau in [0.0, 2.0 * t_delay] {
+        let mut sim = line(&[params.as_slice(), &[(vr::line_tau, tau)]].concat(), true);
+        let pts = run(&mut sim, t_delay / 2.0, 400, |_| {
+            (End::Pressure(pa), End::Pressure(pb))
+        });
+        let [_, p1, q1, p2, q2] = *pts.last().unwrap();
+        assert!(
+            (q1 / q - 1.0).abs() < 1e-9,
+            "tau {tau}: q1 = {q1}, Hagen-Poiseuille {q}"
+        );
+        assert!((q2 / q + 1.0).abs() < 1e-9, "q2 = {q2}");
+        assert!((p1 - pa).abs() < 1e-3 && (p2 - pb).abs() < 1e-3);
+    }
     // Without friction the same ends never settle to a finite flow: the flow grows by
     // 2 (pa - pb) / Zc each round trip.
     let mut lossless = line(&params, false);
@@ -214,6 +219,53 @@ fn energy_balance_closes() {
 }
 
 #[test]
+fn an_attenuated_wave_arrives_through_its_low_pass_at_any_step() {
+    for div in [1.0, 3.0, 8.0] {
+        let t_delay = line(&[], false).model().params().T;
+        let tau = 0.7 * t_delay;
+        let mut sim = line(&[(vr::line_tau, tau)], false);
+        let zc = sim.model().params().Zc;
+        let dp = 1e6;
+        // A pressure step into end 1, end 2 matched: the incident wave 2 dp arrives filtered,
+        // and half of it is the pressure at the matched end.
+        let h = t_delay / div;
+        let pts = run(&mut sim, h, (5.0 * div) as usize, |_| {
+            (End::Pressure(P0 + dp), End::Load { r: zc, p: P0 })
+        });
+        for &[t, _, _, p2, _] in &pts {
+            let expected = if t < t_delay * (1.0 - 1e-9) {
+                0.0
+            } else {
+                dp * (1.0 - (-(t - t_delay) / tau).exp())
+            };
+            assert!(
+                (p2 - P0 - expected).abs() < 1e-9 * dp,
+                "div {div}, t = {t}: {} vs {expected}",
+                p2 - P0
+            );
+        }
+    }
+}
+
+#[test]
+fn attenuation_dissipates_energy() {
+    let mut sim = line(&[(vr::line_tau, 5e-4)], false);
+    let t_delay = sim.model().params().T;
+    let zc = sim.model().params().Zc;
+    let h = t_delay / 4.0;
+    let pts = run(&mut sim, h, 400, |t| {
+        let q = if t < 3.0 * h - 1e-12 { 5e-4 } else { 0.0 };
+        (End::Flow(q), End::Load { r: zc, p: P0 })
+    });
+    let (e_in, e_out, _) = energy(&pts, h, 0.0);
+    assert!(e_in > 0.0);
+    assert!(
+        e_in + e_out > 0.05 * e_in,
+        "in {e_in} J, out {e_out} J: the low-pass takes energy out of the pulse"
+    );
+}
+
+#[test]
 fn bad_parameters_are_refused_with_their_name() {
     for (vr, value, name) in [
         (vr::line_L, 0.0, "line.L"),
@@ -221,6 +273,7 @@ fn bad_parameters_are_refused_with_their_name() {
         (vr::line_d, 0.0, "line.d"),
         (vr::fluid_rho, 0.0, "fluid.rho"),
     ] {
+        // (line.tau and fluid.mu below zero are refused by their declared minimum.)
         let mut sim = Sim::new();
         sim.set_real(vr, value).unwrap();
         let e = sim.initialize().unwrap_err();

@@ -46,7 +46,10 @@ fn behind_a_line_the_inlet_relation_holds() {
         let p_u = sim.get_real(vr::p_u).unwrap();
         let q_u = sim.get_real(vr::q_u).unwrap();
         assert_eq!(sim.get_real(port_vr::INLET_Q).unwrap(), -q_u);
-        assert!((p_u - (c - zc * q_u)).abs() < 1e-5 * c, "p_u {p_u}, c {c}, q_u {q_u}");
+        assert!(
+            (p_u - (c - zc * q_u)).abs() < 1e-5 * c,
+            "p_u {p_u}, c {c}, q_u {q_u}"
+        );
         assert_eq!(sim.get_real(vr::p_d).unwrap(), ATM);
     }
 }

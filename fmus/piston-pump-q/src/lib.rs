@@ -30,10 +30,7 @@ pub mod port_vr {
 /// pressure source at atmosphere.
 pub const PORTS: &[Port] = &[Port {
     name: "outlet",
-    kind: PortKind::Pressure {
-        p: vr::p,
-        q: vr::q,
-    },
+    kind: PortKind::Pressure { p: vr::p, q: vr::q },
     sign: 1.0,
     c: port_vr::OUTLET_C,
     zc: port_vr::OUTLET_ZC,

@@ -72,10 +72,12 @@ class Hoses:
     l_valve: float = 2.0
     #: Accumulator to the bypass needle valve, m.
     l_bypass: float = 1.0
-    #: Inner diameter, m (a 3/8 in hose).
-    d: float = 0.01
+    #: Inner diameter, m (a 1/2 in hose).
+    d: float = 0.0127
     #: Effective bulk modulus with the hose wall, Pa.
-    beta_eff: float = 0.9e9
+    beta_eff: float = 0.5e9
+    #: Time constant of the waves' attenuation in the hose wall, s (``line.tau``).
+    tau: float = 3e-4
     #: Liquid volume of the accumulator's tee and port (the node's ``line.V``), m3; the
     #: hoses hold the rest of the liquid that the direct rig lumps into the node.
     v_node: float = 1e-5
@@ -114,6 +116,7 @@ class TlmRig:
                     "line.L": length,
                     "line.d": hoses.d,
                     "line.beta_eff": hoses.beta_eff,
+                    "line.tau": hoses.tau,
                     "init.p": p0,
                     "init.q": q,
                 }
