@@ -26,6 +26,7 @@
 #[cfg(feature = "description")]
 pub mod description;
 
+use std::cell::Cell;
 use std::fmt::Debug;
 use std::marker::PhantomData;
 
@@ -161,6 +162,9 @@ pub struct QType<S: QSpec<N>, const N: usize> {
     c: [f64; MAX_PORTS],
     /// `Zc` of each port as set, Pa s/m^3.
     zc: [f64; MAX_PORTS],
+    /// The pressure-port pressures of the last solve, Pa (the next solve starts there; part of
+    /// the state, so that a restored or deserialized instance repeats its steps bit for bit).
+    guess: Cell<[f64; MAX_PORTS]>,
     #[serde(skip)]
     spec: PhantomData<S>,
 }
@@ -222,6 +226,7 @@ impl<S: QSpec<N>, const N: usize> QType<S, N> {
         y: &[f64; N],
         quad: &[f64],
         init: bool,
+        guess: Option<&Cell<[f64; MAX_PORTS]>>,
     ) -> ModelResult<Solved> {
         let n = Self::n_ports();
         let n_u = S::Inner::INPUTS.len();
@@ -250,10 +255,16 @@ impl<S: QSpec<N>, const N: usize> QType<S, N> {
         };
         let mut x = [0.0; MAX_PORTS];
         let mut is_p = [false; MAX_PORTS];
+        let start = guess.map(Cell::get);
         for (j, pt) in S::PORTS.iter().enumerate() {
             is_p[j] = matches!(pt.kind, PortKind::Pressure { .. });
             if is_p[j] {
-                x[j] = c[j];
+                // From the last solution (it moves little between evaluations), else from
+                // p = c; a pressure source (Zc = 0) is p = c at once.
+                x[j] = match start {
+                    Some(g) if zc[j] > 0.0 && g[j].is_finite() => g[j],
+                    _ => c[j],
+                };
             }
         }
         // The flow ports' pressures do not depend on the flows: read them once at zero flow
@@ -342,6 +353,9 @@ impl<S: QSpec<N>, const N: usize> QType<S, N> {
                 }
             }
         }
+        if let Some(g) = guess {
+            g.set(x);
+        }
         let mut q_line = [0.0; MAX_PORTS];
         let mut p = x;
         for (j, pt) in S::PORTS.iter().enumerate() {
@@ -394,7 +408,7 @@ impl<S: QSpec<N>, const N: usize> QType<S, N> {
     /// [`solve`](Self::solve) at a point of the variant, for the model's equations (NaN
     /// inputs when there is no solution, so that the integrator rejects the point).
     fn solved_at(&self, at: &At<'_, N>) -> Solved {
-        Self::solve(&self.inner, at.t, at.u, at.y, at.quad, false).unwrap_or(Solved {
+        Self::solve(&self.inner, at.t, at.u, at.y, at.quad, false, Some(&self.guess)).unwrap_or(Solved {
             u: [f64::NAN; MAX_INPUTS],
             p: [f64::NAN; MAX_PORTS],
             q_line: [f64::NAN; MAX_PORTS],
@@ -449,6 +463,7 @@ impl<S: QSpec<N>, const N: usize> HybridModel<N> for QType<S, N> {
             inner: S::Inner::new(),
             c,
             zc,
+            guess: Cell::new(c),
             spec: PhantomData,
         }
     }
@@ -508,7 +523,8 @@ impl<S: QSpec<N>, const N: usize> HybridModel<N> for QType<S, N> {
     /// Solves the ports with the model initialized at each trial pressure (a steady-state
     /// initialization of the model is then one for the ports too), then initializes it there.
     fn initialize(&mut self, t0_s: f64, u: &[f64]) -> ModelResult<[f64; N]> {
-        let s = Self::solve(&self.inner, t0_s, u, &[0.0; N], &[], true)?;
+        let s = Self::solve(&self.inner, t0_s, u, &[0.0; N], &[], true, None)?;
+        self.guess.set(s.p);
         let n_u = S::Inner::INPUTS.len();
         for pt in S::PORTS {
             // Keep the model's stored inputs in step (its own checks and outputs read them).
@@ -565,7 +581,7 @@ impl<S: QSpec<N>, const N: usize> HybridModel<N> for QType<S, N> {
         y: &mut [f64; N],
         fired: &[bool],
     ) -> ModelResult<bool> {
-        let s = Self::solve(&self.inner, t_s, u, y, &[], false)?;
+        let s = Self::solve(&self.inner, t_s, u, y, &[], false, Some(&self.guess))?;
         let n_u = S::Inner::INPUTS.len();
         self.inner.update(t_s, &s.u[..n_u], y, fired)
     }
@@ -606,7 +622,7 @@ impl<S: QSpec<N>, const N: usize> HybridModel<N> for QType<S, N> {
     }
 
     fn begin_step(&mut self, at: &At<'_, N>, h_s: f64) -> ModelResult<()> {
-        let s = Self::solve(&self.inner, at.t, at.u, at.y, at.quad, false)?;
+        let s = Self::solve(&self.inner, at.t, at.u, at.y, at.quad, false, Some(&self.guess))?;
         let n_u = S::Inner::INPUTS.len();
         let inner_at = At {
             u: &s.u[..n_u],
@@ -616,7 +632,7 @@ impl<S: QSpec<N>, const N: usize> HybridModel<N> for QType<S, N> {
     }
 
     fn check(&self, at: &At<'_, N>) -> ModelResult<()> {
-        let s = Self::solve(&self.inner, at.t, at.u, at.y, at.quad, false)?;
+        let s = Self::solve(&self.inner, at.t, at.u, at.y, at.quad, false, Some(&self.guess))?;
         let n_u = S::Inner::INPUTS.len();
         let inner_at = At {
             u: &s.u[..n_u],

@@ -32,6 +32,11 @@
 //! law; the energy dissipated is `(R / 2)(q1^2 + q2^2)` per unit time. Why this form and not a
 //! distributed or frequency-dependent friction is in `docs/RIG.md` ("The hydraulic line").
 //!
+//! **Attenuation.** With `line.tau > 0` each wave passes a first-order low-pass on its way,
+//! `tau dc1/dt = w2(t - T) - c1` (likewise `c2`): a damping that grows with frequency, as the
+//! viscoelastic wall of a hose gives, and leaves a steady flow alone. It is integrated exactly
+//! along the arriving waves, which are linear between the stored samples.
+//!
 //! # Sampling
 //!
 //! The line is a discrete-time element at the communication points. At the start of each step

@@ -108,7 +108,7 @@ class TlmRig:
         self.p0 = p0
         self.lines = []
         for name, length, q in zip(
-            ("pump", "valve", "bypass"), hoses.lengths(), (q_pump, q_valve, q_bypass)
+            ("pump", "valve", "bypass"), hoses.lengths(), (q_pump, q_valve, q_bypass), strict=True
         ):
             line = Instance.packed(LINE, f"{tag}.line_{name}")
             line.initialize(
@@ -127,9 +127,7 @@ class TlmRig:
         self.pump = Instance.packed(PUMP_Q, f"{tag}.pump")
         self.node = Instance.packed(NODE_Q, f"{tag}.node")
         self.bypass = Instance.packed(BYPASS_Q, f"{tag}.bypass")
-        self.valve = Instance.packed(
-            VALVE_Q, f"{tag}.valve", retry_depth=setup.valve_retry_depth
-        )
+        self.valve = Instance.packed(VALVE_Q, f"{tag}.valve", retry_depth=setup.valve_retry_depth)
         tol = setup.tolerance
         w = {line: line.get("c1", "Zc1", "c2", "Zc2") for line in self.lines}
         lp, lv, lb = self.lines
@@ -219,9 +217,7 @@ class TlmMaster:
         line_in = [line.writer(["q1", "q2"]) for line in rig.lines]
         pump_in = pump.writer(["outlet.c", "outlet.Zc"])
         pump_out = pump.reader(["outlet.q", "p", "vol"])
-        node_in = node.writer(
-            ["pump.c", "pump.Zc", "valve.c", "valve.Zc", "bypass.c", "bypass.Zc"]
-        )
+        node_in = node.writer(["pump.c", "pump.Zc", "valve.c", "valve.Zc", "bypass.c", "bypass.Zc"])
         node_out = node.reader(["pump.q", "valve.q", "bypass.q", "p"])
         valve_in = valve.writer(["inlet.c", "inlet.Zc"])
         valve_out = valve.reader(["inlet.q", "q_u", "q_d", "x", "p_u", "vol_d"])
@@ -240,9 +236,7 @@ class TlmMaster:
 
         def exchange(t: float, s: float):
             """A consistent point: the lines' waves into the others, their flows back."""
-            (c1p, z1p, c2p, z2p), (c1v, z1v, c2v, z2v), (c1b, z1b, c2b, z2b) = (
-                w() for w in waves
-            )
+            (c1p, z1p, c2p, z2p), (c1v, z1v, c2v, z2v), (c1b, z1b, c2b, z2b) = (w() for w in waves)
             pump_in([c1p, z1p])
             node_in([c2p, z2p, c1v, z1v, c1b, z1b])
             valve_in([c2v, z2v])
