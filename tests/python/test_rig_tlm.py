@@ -3,27 +3,31 @@ arrives after the delay and doubles at the closed end; a step longer than the de
 discarded and a zero length refused, each with a message naming the parameter), and the rig
 with lines at 1 ms with both masters against its own fine-step run and against each other.
 
-Tolerances (``docs/RIG.md``, "The rig with lines"): what the rig's instruments read, the
-revolution means of the node pressure and of the valve's outflow, within 1 % of the scenario's
-pressure rise (0.55 MPa) and 1 % of the held flow (15 L/min); the instantaneous node pressure,
-pump ripple included, within 10 % of the rise, since a 1 ms step holds each wave over a seventh
-of the ripple's period.
+Tolerances (``docs/RIG.md``, "The rig with lines"). A master that exchanges the waves every
+``h`` delays what the components see: Gauss-Seidel gives them the waves of the step's end, held
+over the step (a lag of at most ``h``); Jacobi those of the step's start, while the lines hold
+the flows of the step's start, and the node's answer travels back the same way (at most
+``3 h``). So a reading may be off by the lag times its fastest rate of change in the fine-step
+run: the revolution means of the node pressure and of the valve's outflow (what the rig's gauge
+and flowmeter read) within ``lag max |d/dt|``; the instantaneous node pressure, pump ripple
+included, within 10 % of the scenario's pressure rise (0.55 MPa), since a 1 ms step holds each
+wave over a seventh of the ripple's period.
 """
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
 from pcvalve.fmi import Instance
 from pcvalve.rig import tlm_report
+from pcvalve.rig.analysis import flowmeter, pump_revolution_s
 from pcvalve.rig.study import Scenario
-from pcvalve.units import M3S_PER_LPM
 
 #: A shorter scenario than the report's: the closing and 40 ms of regulation.
 SCENARIO = Scenario(t_end=0.1)
 RISE_PA = 0.55e6
-HELD_FLOW = 15 * M3S_PER_LPM
 
 
 def line(values: dict) -> Instance:
@@ -79,6 +83,17 @@ def test_bad_parameters_are_refused_with_their_name(name, value):
         inst.free()
 
 
+#: The largest lag of each master, in steps (module documentation).
+LAG_STEPS = {"jacobi": 3, "gauss-seidel": 1}
+
+
+def shift(fine, name: str, h: float) -> float:
+    """``h`` times the fastest rate of change of the revolution mean of ``name`` in ``fine``."""
+    t = fine["t"]
+    mean = flowmeter(t, fine[name], pump_revolution_s())
+    return h * float(np.abs(np.gradient(mean, t)).max())
+
+
 @pytest.fixture(scope="module")
 def runs():
     return {
@@ -94,8 +109,9 @@ def test_the_rig_with_lines_at_1_ms_agrees_with_its_fine_step_run(runs, scheme):
     tr = runs[scheme]
     assert tr.ok, tr.failure
     a = tlm_report.accuracy(tr, runs["fine"])
-    assert a.p_mean_rms < 0.01 * RISE_PA, a
-    assert a.q_mean_rms < 0.01 * HELD_FLOW, a
+    lag = LAG_STEPS[scheme] * 1e-3
+    assert a.p_mean_rms < shift(runs["fine"], "p", lag), a
+    assert a.q_mean_rms < shift(runs["fine"], "q_d", lag), a
     assert a.p_rms < 0.1 * RISE_PA, a
     # The node pressure did rise with the closing bypass (the comparison is not of a rest).
     assert tr["p"][-1] - tr["p"][0] > 0.5 * RISE_PA
@@ -103,6 +119,7 @@ def test_the_rig_with_lines_at_1_ms_agrees_with_its_fine_step_run(runs, scheme):
 
 def test_the_master_changes_the_result_only_within_the_tolerance(runs):
     d = tlm_report.accuracy(runs["gauss-seidel"], runs["jacobi"])
-    assert d.p_mean_rms < 0.01 * RISE_PA, d
-    assert d.q_mean_rms < 0.01 * HELD_FLOW, d
+    lag = LAG_STEPS["jacobi"] * 1e-3
+    assert d.p_mean_rms < shift(runs["fine"], "p", lag), d
+    assert d.q_mean_rms < shift(runs["fine"], "q_d", lag), d
     assert d.p_rms < 0.1 * RISE_PA, d
