@@ -86,6 +86,8 @@ demo: fmu
 	$(PY) -m pcvalve.report --out "$(REPORT)"
 	@echo "==> demo: the test rig (pump, accumulator, bypass and PC valve): $(PY) -m pcvalve.rig --out $(REPORT)/rig"
 	$(PY) -m pcvalve.rig --out "$(REPORT)/rig"
+	@echo "==> demo: the rig with lines (TLM) against the direct rig: $(PY) -m pcvalve.rig.tlm_report --out $(REPORT)/rig"
+	$(PY) -m pcvalve.rig.tlm_report --out "$(REPORT)/rig"
 	@echo "==> demo: done; results in $(REPORT)/"
 
 # The benchmark prints its figures; they are kept in $(BENCH_OUT), not in the docs.

@@ -53,16 +53,16 @@ fn documented() -> BTreeMap<String, BTreeMap<String, Row>> {
             continue;
         }
         // A variant's section lists what differs and names its model's section for the rest.
-        if let (Some(sec), Some(rest)) = (&section, line.split(VARIANT_MARKER).nth(1)) {
-            if let Some(base) = rest.split('`').nth(1) {
-                out.entry(sec.clone()).or_default().insert(
-                    BASE_KEY.to_owned(),
-                    Row {
-                        causality: base.to_owned(),
-                        unit: String::new(),
-                    },
-                );
-            }
+        if let (Some(sec), Some(rest)) = (&section, line.split(VARIANT_MARKER).nth(1))
+            && let Some(base) = rest.split('`').nth(1)
+        {
+            let row = Row {
+                causality: base.to_owned(),
+                unit: String::new(),
+            };
+            out.entry(sec.clone())
+                .or_default()
+                .insert(BASE_KEY.to_owned(), row);
         }
         let (Some(sec), Some(row)) = (&section, line.strip_prefix('|')) else {
             continue;

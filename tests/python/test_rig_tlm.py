@@ -27,6 +27,9 @@ from pcvalve.rig.study import Scenario
 
 #: A shorter scenario than the report's: the closing and 40 ms of regulation.
 SCENARIO = Scenario(t_end=0.1)
+#: The fine step, s: the report's 1 us would take a minute; 10 us differs from it by a tenth of
+#: the tolerances (docs/RIG.md).
+H_FINE = 1e-5
 RISE_PA = 0.55e6
 
 
@@ -97,7 +100,7 @@ def shift(fine, name: str, h: float) -> float:
 @pytest.fixture(scope="module")
 def runs():
     return {
-        "fine": tlm_report.tlm_run("jacobi", tlm_report.H_FINE, SCENARIO),
+        "fine": tlm_report.tlm_run("jacobi", H_FINE, SCENARIO),
         "jacobi": tlm_report.tlm_run("jacobi", 1e-3, SCENARIO),
         "gauss-seidel": tlm_report.tlm_run("gauss-seidel", 1e-3, SCENARIO),
     }

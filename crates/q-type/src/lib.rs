@@ -405,10 +405,23 @@ impl<S: QSpec<N>, const N: usize> QType<S, N> {
         })
     }
 
+    /// [`solve`](Self::solve) at a point of the variant, from the last solution.
+    fn solve_at(&self, at: &At<'_, N>) -> ModelResult<Solved> {
+        Self::solve(
+            &self.inner,
+            at.t,
+            at.u,
+            at.y,
+            at.quad,
+            false,
+            Some(&self.guess),
+        )
+    }
+
     /// [`solve`](Self::solve) at a point of the variant, for the model's equations (NaN
     /// inputs when there is no solution, so that the integrator rejects the point).
     fn solved_at(&self, at: &At<'_, N>) -> Solved {
-        Self::solve(&self.inner, at.t, at.u, at.y, at.quad, false, Some(&self.guess)).unwrap_or(Solved {
+        self.solve_at(at).unwrap_or(Solved {
             u: [f64::NAN; MAX_INPUTS],
             p: [f64::NAN; MAX_PORTS],
             q_line: [f64::NAN; MAX_PORTS],
@@ -622,7 +635,7 @@ impl<S: QSpec<N>, const N: usize> HybridModel<N> for QType<S, N> {
     }
 
     fn begin_step(&mut self, at: &At<'_, N>, h_s: f64) -> ModelResult<()> {
-        let s = Self::solve(&self.inner, at.t, at.u, at.y, at.quad, false, Some(&self.guess))?;
+        let s = self.solve_at(at)?;
         let n_u = S::Inner::INPUTS.len();
         let inner_at = At {
             u: &s.u[..n_u],
@@ -632,7 +645,7 @@ impl<S: QSpec<N>, const N: usize> HybridModel<N> for QType<S, N> {
     }
 
     fn check(&self, at: &At<'_, N>) -> ModelResult<()> {
-        let s = Self::solve(&self.inner, at.t, at.u, at.y, at.quad, false, Some(&self.guess))?;
+        let s = self.solve_at(at)?;
         let n_u = S::Inner::INPUTS.len();
         let inner_at = At {
             u: &s.u[..n_u],
