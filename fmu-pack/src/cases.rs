@@ -177,6 +177,86 @@ pub const CASES: &[Case] = &[
         outputs: &["c1", "c2", "p1", "p2", "Zc1"],
         output_every: 1,
     },
+    Case {
+        fmu: "PCFlowControlValveQ",
+        name: "PCFlowControlValveQ",
+        summary: "The Q-type valve behind a 1/2 in hose (inlet.Zc = 5.6e9 Pa s/m3) whose wave \
+                  variable inlet.c steps from 2 to 10 MPa gauge at 1 ms, outlet to the tank: the \
+                  inlet pressure p_u = inlet.c + inlet.Zc inlet.q dips by Zc q_u while the valve \
+                  regulates.",
+        settings: Settings {
+            start: 0.0,
+            stop: 0.02,
+            step: 2e-5,
+            rel_tol: 1e-6,
+        },
+        input_names: &["inlet.c", "inlet.Zc", "outlet.c"],
+        input_rows: &[
+            &[0.0, 2e6 + P_ATM, 5.6e9, P_ATM],
+            &[0.001, 10e6 + P_ATM, 5.6e9, P_ATM],
+            &[0.02, 10e6 + P_ATM, 5.6e9, P_ATM],
+        ],
+        outputs: &["q_d", "q_u", "p_u", "inlet.q", "x"],
+        output_every: 1,
+    },
+    Case {
+        fmu: "PistonPumpQ",
+        name: "PistonPumpQ",
+        summary: "The Q-type pump at its rated speed into a 1/2 in hose (outlet.Zc = 5.6e9 Pa \
+                  s/m3) with a wave variable outlet.c of 10 MPa gauge for 0.1 s: its delivery \
+                  pressure p rises with the flow's ripple, p = outlet.c + outlet.Zc q.",
+        settings: Settings {
+            start: 0.0,
+            stop: 0.1,
+            step: 1e-4,
+            rel_tol: 1e-6,
+        },
+        input_names: &["outlet.c", "outlet.Zc"],
+        input_rows: &[&[0.0, 10e6 + P_ATM, 5.6e9], &[0.1, 10e6 + P_ATM, 5.6e9]],
+        outputs: &["q", "p", "outlet.q", "q_leak", "theta"],
+        output_every: 1,
+    },
+    Case {
+        fmu: "NeedleValveQ",
+        name: "NeedleValveQ",
+        summary: "The Q-type needle valve behind a 1/2 in hose (inlet.Zc = 5.6e9 Pa s/m3, \
+                  inlet.c 10 MPa gauge), outlet to the tank, while its opening ramps from 0 to 1 \
+                  over 1 s: the inlet pressure falls as the flow grows.",
+        settings: Settings {
+            start: 0.0,
+            stop: 1.0,
+            step: 1e-3,
+            rel_tol: 1e-6,
+        },
+        input_names: &["inlet.c", "inlet.Zc", "outlet.c", "opening"],
+        input_rows: &[
+            &[0.0, 10e6 + P_ATM, 5.6e9, P_ATM, 0.0],
+            &[1.0, 10e6 + P_ATM, 5.6e9, P_ATM, 1.0],
+        ],
+        outputs: &["q", "p_u", "inlet.q", "outlet.q", "vol"],
+        output_every: 1,
+    },
+    Case {
+        fmu: "AccumulatorQ",
+        name: "AccumulatorQ",
+        summary: "The Q-type node between three 1/2 in hoses (Zc = 5.6e9 Pa s/m3 at each port), \
+                  the pump's wave variable at 5 MPa gauge and the others at atmosphere for 1 s: \
+                  the node pressure p settles where the three flows (p - c) / Zc balance, and \
+                  the gas takes liquid above its precharge.",
+        settings: Settings {
+            start: 0.0,
+            stop: 1.0,
+            step: 1e-3,
+            rel_tol: 1e-6,
+        },
+        input_names: &["pump.c", "pump.Zc", "valve.c", "valve.Zc", "bypass.c", "bypass.Zc"],
+        input_rows: &[
+            &[0.0, 5e6 + P_ATM, 5.6e9, P_ATM, 5.6e9, P_ATM, 5.6e9],
+            &[1.0, 5e6 + P_ATM, 5.6e9, P_ATM, 5.6e9, P_ATM, 5.6e9],
+        ],
+        outputs: &["p", "pump.q", "valve.q", "bypass.q", "vol_stored"],
+        output_every: 1,
+    },
 ];
 
 /// The cases of the FMU with this model identifier.
