@@ -88,6 +88,8 @@ demo: fmu
 	$(PY) -m pcvalve.rig --out "$(REPORT)/rig"
 	@echo "==> demo: the rig with lines (TLM) against the direct rig: $(PY) -m pcvalve.rig.tlm_report --out $(REPORT)/rig"
 	$(PY) -m pcvalve.rig.tlm_report --out "$(REPORT)/rig"
+	@echo "==> demo: the rig with lines as an SSP file: $(PY) -m pcvalve.rig.tlm_ssp"
+	$(PY) -m pcvalve.rig.tlm_ssp
 	@echo "==> demo: done; results in $(REPORT)/"
 
 # The benchmark prints its figures; they are kept in $(BENCH_OUT), not in the docs.

@@ -249,7 +249,14 @@ pub const CASES: &[Case] = &[
             step: 1e-3,
             rel_tol: 1e-6,
         },
-        input_names: &["pump.c", "pump.Zc", "valve.c", "valve.Zc", "bypass.c", "bypass.Zc"],
+        input_names: &[
+            "pump.c",
+            "pump.Zc",
+            "valve.c",
+            "valve.Zc",
+            "bypass.c",
+            "bypass.Zc",
+        ],
         input_rows: &[
             &[0.0, 5e6 + P_ATM, 5.6e9, P_ATM, 5.6e9, P_ATM, 5.6e9],
             &[1.0, 5e6 + P_ATM, 5.6e9, P_ATM, 5.6e9, P_ATM, 5.6e9],

@@ -27,9 +27,8 @@ from pcvalve.rig.study import Scenario
 
 #: A shorter scenario than the report's: the closing and 40 ms of regulation.
 SCENARIO = Scenario(t_end=0.1)
-#: The fine step, s: the report's 1 us would take a minute; 10 us differs from it by a tenth of
-#: the tolerances (docs/RIG.md).
-H_FINE = 1e-5
+#: The fine step, s (as the report's, docs/RIG.md).
+H_FINE = tlm_report.H_FINE
 RISE_PA = 0.55e6
 
 
@@ -126,3 +125,22 @@ def test_the_master_changes_the_result_only_within_the_tolerance(runs):
     assert d.p_mean_rms < shift(runs["fine"], "p", lag), d
     assert d.q_mean_rms < shift(runs["fine"], "q_d", lag), d
     assert d.p_rms < 0.1 * RISE_PA, d
+
+
+def test_the_ssp_file_of_the_rig_with_lines_validates_and_joins_every_port(tmp_path):
+    from pcvalve.rig import tlm_ssp
+    from pcvalve.ssp.validate import schema_errors
+
+    path = tlm_ssp.write(tmp_path / tlm_ssp.SSP_NAME)
+    assert schema_errors(path) == []
+    values = tlm_ssp.read_values(path)
+    ends = {(c.end_element, c.end_connector) for c in tlm_ssp.connections()}
+    for comp in tlm_ssp.components():
+        for k in comp.connectors:
+            if k.kind == "input":
+                # Every input is fed by a connection and starts at the steady state's value.
+                assert (comp.name, k.name) in ends, (comp.name, k.name)
+                if not k.name.startswith("q"):
+                    assert f"{comp.name}.{k.name}" in values
+    # The ports start with their lines' impedances, not as pressure sources.
+    assert values["valve.inlet.Zc"] > 1e9 and values["node.pump.Zc"] > 1e9

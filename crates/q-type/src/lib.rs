@@ -16,7 +16,7 @@
 //!   source and `p = c` exactly.
 //! * [`PortKind::Flow`]: the model takes the port's flow as an input and gives its pressure from
 //!   its states, without direct feedthrough (a volume). The flow is explicit:
-//!   `q = (p - c) / Zc`, which needs `Zc > 0`.
+//!   `q = (p - c) / Zc`; `Zc = 0` there means no line is connected (no flow).
 //!
 //! The variant has its own model description (its own `modelIdentifier`), derived from the
 //! model's ([`description`], with the feature `description`): each port's pressure (or flow)
@@ -386,14 +386,20 @@ impl<S: QSpec<N>, const N: usize> QType<S, N> {
             S::port_pressures(m, &at, &mut pf);
             for (j, pt) in S::PORTS.iter().enumerate() {
                 if !is_p[j] {
-                    if zc[j].is_nan() || zc[j] <= 0.0 {
+                    if zc[j].is_nan() || zc[j] < 0.0 {
                         return Err(format!(
-                            "{}.Zc = {} Pa.s/m3: a volume's port needs a line (Zc > 0)",
+                            "{}.Zc = {} Pa.s/m3 must not be negative",
                             pt.name, zc[j]
                         ));
                     }
                     p[j] = pf[j];
-                    q_line[j] = (pf[j] - c[j]) / zc[j];
+                    // Zc = 0 at a volume's port: no line connected, no flow (a master that
+                    // starts every input at zero steps once so).
+                    q_line[j] = if zc[j] > 0.0 {
+                        (pf[j] - c[j]) / zc[j]
+                    } else {
+                        0.0
+                    };
                     x[j] = pt.sign * q_line[j];
                 }
             }

@@ -51,9 +51,13 @@ fn the_node_fills_through_its_ports() {
 }
 
 #[test]
-fn a_port_without_a_line_is_refused() {
+fn a_port_without_a_line_takes_no_flow() {
     let mut sim = Simulation::<AccumulatorQ, 1>::new();
+    sim.set_real(vr::init_p, 2e6).unwrap();
     sim.set_real(port_vr::VALVE_ZC, 0.0).unwrap();
-    let e = sim.initialize().unwrap_err();
-    assert!(e.contains("valve.Zc"), "{e}");
+    sim.initialize().unwrap();
+    assert_eq!(sim.get_real(port_vr::VALVE_Q).unwrap(), 0.0);
+    // The other ports, at the start impedance and atmosphere, drain the node.
+    assert!(sim.get_real(port_vr::PUMP_Q).unwrap() > 0.0);
+    sim.set_real(port_vr::BYPASS_ZC, -1.0).unwrap_err();
 }

@@ -144,20 +144,9 @@ pub struct Outputs {
     pub p2: f64,
 }
 
-/// All variables of the FMU: the target of the generated value-reference accessors.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct Variables {
-    /// Parameters.
-    pub params: Parameters,
-    /// Inputs.
-    pub inputs: Inputs,
-    /// Outputs.
-    pub outputs: Outputs,
-}
-
-// Value references (`vr::...`), `Variables::start_values()` and the get/set accessors, generated
-// by `build.rs` from `modelDescription.xml`.
-include!(concat!(env!("OUT_DIR"), "/variables_access.rs"));
+// `Variables` (parameters, inputs and outputs) with the value references and accessors that
+// `build.rs` generates from `modelDescription.xml`.
+hybrid_model::fmu_variables!();
 
 /// What the equations need, derived from the parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]

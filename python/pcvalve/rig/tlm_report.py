@@ -34,7 +34,7 @@ from .tlm import SCHEMES as TLM_SCHEMES
 from .tlm import Hoses, TlmMaster
 
 #: Step of the fine-step runs each coupling is compared with, s.
-H_FINE = 1e-6
+H_FINE = 1e-5
 #: The TLM rig's steps of the step study, s (the shortest hose's delay is 1.41 ms).
 TLM_STEPS = (1e-4, 5e-4, 1e-3, 1.4e-3, 1.5e-3)
 #: The direct rig's couplings and steps compared.
