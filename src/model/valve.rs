@@ -9,8 +9,11 @@ use serde::{Deserialize, Serialize};
 use stiff_ode::Stats;
 
 use super::contact::{Contact, ContactEvent, active_events, event_value, mode_at_rest};
-use super::equations::{CHAMBERS, InputValues, Mode, N_STATES, V, X, evaluate, stored_volume};
+use super::equations::{
+    CHAMBERS, InputValues, Mode, N_STATES, V, X, evaluate, rates, stored_volume,
+};
 use super::geometry::{Geometry, ParamError};
+use super::jacobian::{N_INPUTS, partials};
 use super::steady::{Branch, steady_state};
 use super::variables::{Outputs, Parameters, Variables, vr};
 
@@ -254,6 +257,16 @@ impl ValveModel {
 }
 
 fn check_inputs(u: &InputValues, g: &Geometry) -> Result<(), String> {
+    // The common case first, without building the messages (once per step).
+    if u.p_u >= 0.0
+        && u.p_d >= 0.0
+        && u.h_c >= 0.0
+        && u.p_u.is_finite()
+        && u.p_d.is_finite()
+        && u.h_c <= g.h_c_limit()
+    {
+        return Ok(());
+    }
     for (name, v) in [("p_u", u.p_u), ("p_d", u.p_d), ("h_c", u.h_c)] {
         if !v.is_finite() {
             return Err(format!("{name} = {v} is not finite"));
@@ -279,6 +292,7 @@ impl HybridModel<N_STATES> for ValveModel {
     const DESCRIPTION: &'static hybrid_model::Description = &description::DESCRIPTION;
     const INPUTS: &'static [u32] = &[vr::p_u, vr::p_d, vr::h_c];
     const N_QUAD: usize = N_QUAD;
+    const OUTPUT_INTEGRANDS: &'static [(u32, usize)] = &[(vr::q_u, Q_IN), (vr::q_d, Q_OUT)];
     type Mode = Mode;
 
     fn new() -> Self {
@@ -380,19 +394,42 @@ impl HybridModel<N_STATES> for ValveModel {
             dq.fill(f64::NAN);
             return;
         };
-        let e = evaluate(
+        let (dydt, integrands) = rates(
             g,
             &self.vars.params.model,
             &Self::inputs_of(at.u),
             at.y,
             &self.mode,
         );
-        *dy = e.dydt;
+        *dy = dydt;
         if dq.len() == N_QUAD {
-            dq[Q_IN] = e.q_u;
-            dq[Q_OUT] = e.q_d;
-            dq[Q_WORK] = e.work_rate;
+            dq[Q_IN] = integrands[0];
+            dq[Q_OUT] = integrands[1];
+            dq[Q_WORK] = integrands[2];
         }
+    }
+
+    /// The analytic partial derivatives of Eq. 1-14 ([`partials`]).
+    fn jacobian(&self, at: &At<'_, N_STATES>, jac: &mut hybrid_model::Jacobian<N_STATES>) -> bool {
+        let Some(g) = &self.geo else {
+            return false;
+        };
+        let d = partials(
+            g,
+            &self.vars.params.model,
+            &Self::inputs_of(at.u),
+            at.y,
+            &self.mode,
+        );
+        jac.dy_dy = d.dydt_y;
+        for i in 0..N_STATES {
+            jac.dy_du[i][..N_INPUTS].copy_from_slice(&d.dydt_u[i]);
+        }
+        for k in [Q_IN, Q_OUT, Q_WORK] {
+            jac.dq_dy[k] = d.quad_y[k];
+            jac.dq_du[k][..N_INPUTS].copy_from_slice(&d.quad_u[k]);
+        }
+        true
     }
 
     /// Slots 0-2: the contact events of the current mode (stops, reversal, break-away);
@@ -449,9 +486,14 @@ impl HybridModel<N_STATES> for ValveModel {
         y: &mut [f64; N_STATES],
         fired: &[bool],
     ) -> ModelResult<bool> {
-        let Some(g) = self.geo else {
+        let Some(geo) = self.geo.as_ref() else {
             return Err("the valve is not initialized".to_owned());
         };
+        if !self.mode.contact.is_resting() && !fired.iter().any(|&f| f) {
+            // nothing fired and nothing to settle: a moving spool stays as it is
+            return Ok(false);
+        }
+        let g = *geo;
         let u = Self::inputs_of(u);
         let before = *y;
         let fired_slot = |i: usize| fired.get(i).copied().unwrap_or(false);
