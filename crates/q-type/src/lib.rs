@@ -579,6 +579,52 @@ impl<S: QSpec<N>, const N: usize> HybridModel<N> for QType<S, N> {
         self.inner.derivatives(&inner_at, dy, dq);
     }
 
+    /// The model's own Jacobian where the ports do not couple back into the states: every
+    /// port a pressure source (`Zc = 0`, `p = c`), so that the variant is the model itself.
+    /// Elsewhere the port pressures depend on the states, and finite differences take the
+    /// total derivative.
+    fn jacobian(&self, at: &At<'_, N>, jac: &mut hybrid_model::Jacobian<N>) -> bool {
+        let (_, zc) = Self::waves(at.u);
+        let sources = S::PORTS
+            .iter()
+            .enumerate()
+            .all(|(j, pt)| matches!(pt.kind, PortKind::Pressure { .. }) && zc[j] == 0.0);
+        if !sources {
+            return false;
+        }
+        let s = self.solved_at(at);
+        let n_u = S::Inner::INPUTS.len();
+        let inner_at = At {
+            u: &s.u[..n_u],
+            ..*at
+        };
+        let mut inner = hybrid_model::Jacobian::<N>::default();
+        if !self.inner.jacobian(&inner_at, &mut inner) {
+            return false;
+        }
+        jac.dy_dy = inner.dy_dy;
+        jac.dq_dy = inner.dq_dy;
+        // The variant's input columns: a port's c moves its pressure one to one, its Zc by the
+        // port's flow (p = c + Zc q); the other inputs are the model's own.
+        for (k, &vr) in S::INPUTS.iter().enumerate() {
+            let (column, factor) = match S::PORTS.iter().enumerate().find_map(|(j, pt)| {
+                (pt.c == vr)
+                    .then_some((j, 1.0))
+                    .or((pt.zc == vr).then_some((j, s.q_line[j])))
+            }) {
+                Some((j, f)) => (Self::inner_input_index(S::PORTS[j].replaced_input()), f),
+                None => (Self::inner_input_index(vr), 1.0),
+            };
+            for i in 0..N {
+                jac.dy_du[i][k] = factor * inner.dy_du[i][column];
+            }
+            for q in 0..MAX_QUAD {
+                jac.dq_du[q][k] = factor * inner.dq_du[q][column];
+            }
+        }
+        true
+    }
+
     fn explicit_time(&self) -> bool {
         self.inner.explicit_time()
     }
