@@ -174,18 +174,6 @@ impl<'a> Instance<'a> {
         unsafe { (self.fmu.fmi2SetReal)(self.c, &vr, 1, &x) }
     }
 
-    pub fn get_boolean(&self, vr: u32) -> (sys::fmi2Status, sys::fmi2Boolean) {
-        let mut b: sys::fmi2Boolean = -1;
-        // SAFETY: as above.
-        let s = unsafe { (self.fmu.fmi2GetBoolean)(self.c, &vr, 1, &mut b) };
-        (s, b)
-    }
-
-    pub fn set_boolean(&self, vr: u32, b: sys::fmi2Boolean) -> sys::fmi2Status {
-        // SAFETY: as above.
-        unsafe { (self.fmu.fmi2SetBoolean)(self.c, &vr, 1, &b) }
-    }
-
     pub fn get_integer(&self, vr: u32) -> (sys::fmi2Status, sys::fmi2Integer) {
         let mut i: sys::fmi2Integer = -1;
         // SAFETY: as above.
@@ -196,6 +184,18 @@ impl<'a> Instance<'a> {
     pub fn set_integer(&self, vr: u32, i: sys::fmi2Integer) -> sys::fmi2Status {
         // SAFETY: as above.
         unsafe { (self.fmu.fmi2SetInteger)(self.c, &vr, 1, &i) }
+    }
+
+    pub fn get_boolean(&self, vr: u32) -> (sys::fmi2Status, sys::fmi2Boolean) {
+        let mut b: sys::fmi2Boolean = -1;
+        // SAFETY: as above.
+        let s = unsafe { (self.fmu.fmi2GetBoolean)(self.c, &vr, 1, &mut b) };
+        (s, b)
+    }
+
+    pub fn set_boolean(&self, vr: u32, b: sys::fmi2Boolean) -> sys::fmi2Status {
+        // SAFETY: as above.
+        unsafe { (self.fmu.fmi2SetBoolean)(self.c, &vr, 1, &b) }
     }
 
     /// setupExperiment(start 0), enterInitializationMode.
