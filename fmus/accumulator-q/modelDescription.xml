@@ -9,7 +9,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="AccumulatorQ"
-  guid="{b2775efa-586d-8d71-a235-37db81fea21d}"
+  guid="{86e19ba7-1ee2-8492-8187-5428c42fcf33}"
   description="Q-type variant for transmission-line (TLM) coupling, the ports solved for p = c + Zc q: Pressure node of the paper's test rig (Section 4.1, Fig. 7): the line between pump, bypass and test valve with the pump's gas-charged accumulator; compressible line volume plus polytropic gas above the precharge pressure, optionally with a linearly implicit outflow"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -289,22 +289,22 @@
       <Unknown index="29"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
+      <Unknown index="19"/> <!-- der(S) -->
+      <Unknown index="20"/> <!-- der(vol_in) -->
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="1"/>
       <Unknown index="2"/>
       <Unknown index="3"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
+      <Unknown index="5"/> <!-- p -->
+      <Unknown index="6"/> <!-- vol_stored -->
+      <Unknown index="7"/> <!-- vol_in -->
+      <Unknown index="8"/> <!-- vol_out -->
+      <Unknown index="9"/> <!-- V_gas -->
+      <Unknown index="10"/> <!-- C -->
+      <Unknown index="18"/> <!-- S -->
+      <Unknown index="19"/> <!-- der(S) -->
+      <Unknown index="20"/> <!-- der(vol_in) -->
       <Unknown index="23"/>
       <Unknown index="26"/>
       <Unknown index="29"/>

@@ -9,7 +9,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="NeedleValveQ"
-  guid="{0ccbdfd7-3be9-8ff5-8f5d-078643e2fd52}"
+  guid="{c70cb0b7-63e4-8648-8173-d7f7aa2da31a}"
   description="Q-type variant for transmission-line (TLM) coupling, the ports solved for p = c + Zc q: Manually set needle valve (the bypass of the paper's test rig, Section 4.1, Fig. 7): turbulent orifice flow through an open area proportional to the opening, with a regularised signed square root"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -221,15 +221,15 @@
       <Unknown index="17"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="11"/>
+      <Unknown index="11"/> <!-- der(vol) = q -->
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="1"/>
       <Unknown index="2"/>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="11"/>
+      <Unknown index="4"/> <!-- q -->
+      <Unknown index="5"/> <!-- vol starts at 0 -->
+      <Unknown index="6"/> <!-- A -->
+      <Unknown index="11"/> <!-- der(vol) -->
       <Unknown index="14"/>
       <Unknown index="17"/>
     </InitialUnknowns>

@@ -9,7 +9,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="PistonPumpQ"
-  guid="{a963b8c7-9b4f-8b7f-9e03-e155fb5b7bf0}"
+  guid="{c4c17617-de5d-893b-9557-5ce46d69a8d4}"
   description="Q-type variant for transmission-line (TLM) coupling, the ports solved for p = c + Zc q: Three-throw piston pump of the test rig (paper Section 4.1, Fig. 7: rated 21 MPa, 20 L/min): displacement flow with the ripple of three pistons at 120 degrees, leakage proportional to pressure, optional relief valve"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -262,21 +262,21 @@
       <Unknown index="24"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
+      <Unknown index="20"/> <!-- der(theta) -->
+      <Unknown index="21"/> <!-- der(vol) -->
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="1"/>
-      <Unknown index="3"/>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
+      <Unknown index="3"/> <!-- q -->
+      <Unknown index="4"/> <!-- vol -->
+      <Unknown index="5"/> <!-- theta -->
+      <Unknown index="6"/> <!-- q_disp -->
+      <Unknown index="7"/> <!-- q_leak -->
+      <Unknown index="8"/> <!-- q_relief -->
+      <Unknown index="18"/> <!-- V_disp -->
+      <Unknown index="19"/> <!-- k_leak -->
+      <Unknown index="20"/> <!-- der(theta) -->
+      <Unknown index="21"/> <!-- der(vol) -->
       <Unknown index="24"/>
     </InitialUnknowns>
   </ModelStructure>

@@ -82,6 +82,28 @@ pub struct Port {
 }
 
 impl Port {
+    /// Value reference of port `k`'s wave variable `<name>.c`; `<name>.Zc` and `<name>.q`
+    /// follow at `+1` and `+2` (ports ten apart from 900 on, clear of the models' own).
+    pub const fn c_vr(k: u32) -> u32 {
+        900 + 10 * k
+    }
+
+    /// Port `k` (variables at [`Port::c_vr`]`(k)`) at the model's pressure input `p` and flow
+    /// output `q` (`sign` as in [`Port::sign`]), starting as a pressure source at atmosphere
+    /// (`c` = 101 325 Pa, `Zc` = 0): the variant then starts as the model itself.
+    pub const fn pressure_source(k: u32, name: &'static str, p: u32, q: u32, sign: f64) -> Port {
+        Port {
+            name,
+            kind: PortKind::Pressure { p, q },
+            sign,
+            c: Self::c_vr(k),
+            zc: Self::c_vr(k) + 1,
+            q_line: Self::c_vr(k) + 2,
+            c_start: hydraulics::units::P_ATM,
+            zc_start: 0.0,
+        }
+    }
+
     /// The model's pressure variable at this port.
     pub fn pressure(&self) -> u32 {
         match self.kind {

@@ -4,17 +4,17 @@
 
 use hybrid_model::{HybridModel, Simulation};
 use needle_valve::model::{Inputs, NeedleValve, vr};
-use needle_valve_q::{NeedleValveQ, port_vr};
+use needle_valve_q::{NeedleValveQ, PORTS};
 
 type Sim = Simulation<NeedleValveQ, 0>;
 
 fn q_type(c_in: f64, zc_in: f64, c_out: f64, zc_out: f64, opening: f64) -> Sim {
     let mut sim = Sim::new();
     for (vr, x) in [
-        (port_vr::INLET_C, c_in),
-        (port_vr::INLET_ZC, zc_in),
-        (port_vr::OUTLET_C, c_out),
-        (port_vr::OUTLET_ZC, zc_out),
+        (PORTS[0].c, c_in),
+        (PORTS[0].zc, zc_in),
+        (PORTS[1].c, c_out),
+        (PORTS[1].zc, zc_out),
         (vr::opening, opening),
     ] {
         sim.set_real(vr, x).unwrap();
@@ -34,8 +34,8 @@ fn with_zero_impedance_it_is_the_needle_valve() {
     });
     assert_eq!(sim.get_real(vr::q).unwrap(), q);
     assert_eq!(sim.get_real(vr::p_u).unwrap(), 3e6);
-    assert_eq!(sim.get_real(port_vr::INLET_Q).unwrap(), -q);
-    assert_eq!(sim.get_real(port_vr::OUTLET_Q).unwrap(), q);
+    assert_eq!(sim.get_real(PORTS[0].q_line).unwrap(), -q);
+    assert_eq!(sim.get_real(PORTS[1].q_line).unwrap(), q);
 }
 
 #[test]
@@ -48,8 +48,8 @@ fn the_ports_satisfy_the_line_relation_and_the_orifice_law() {
         let p_u = sim.get_real(vr::p_u).unwrap();
         let p_d = sim.get_real(vr::p_d).unwrap();
         let q = sim.get_real(vr::q).unwrap();
-        let q_in = sim.get_real(port_vr::INLET_Q).unwrap();
-        let q_out = sim.get_real(port_vr::OUTLET_Q).unwrap();
+        let q_in = sim.get_real(PORTS[0].q_line).unwrap();
+        let q_out = sim.get_real(PORTS[1].q_line).unwrap();
         assert!(q > 0.0 && p_u < c_in && p_d >= c_out);
         assert_eq!(q_in, -q);
         assert_eq!(q_out, q);

@@ -4,12 +4,12 @@
 
 use hybrid_model::Simulation;
 use piston_pump::model::{Pump, vr};
-use piston_pump_q::{PistonPumpQ, port_vr};
+use piston_pump_q::{PORTS, PistonPumpQ};
 
 #[test]
 fn with_zero_impedance_it_is_the_pump() {
     let mut q_type = Simulation::<PistonPumpQ, 1>::new();
-    q_type.set_real(port_vr::OUTLET_C, 10e6).unwrap();
+    q_type.set_real(PORTS[0].c, 10e6).unwrap();
     q_type.initialize().unwrap();
     let mut plain = Simulation::<Pump, 1>::new();
     plain.set_real(vr::p, 10e6).unwrap();
@@ -27,19 +27,19 @@ fn with_zero_impedance_it_is_the_pump() {
 fn into_a_line_the_port_relation_holds() {
     let zc = 1.2e10;
     let mut sim = Simulation::<PistonPumpQ, 1>::new();
-    sim.set_real(port_vr::OUTLET_C, 5e6).unwrap();
-    sim.set_real(port_vr::OUTLET_ZC, zc).unwrap();
+    sim.set_real(PORTS[0].c, 5e6).unwrap();
+    sim.set_real(PORTS[0].zc, zc).unwrap();
     sim.initialize().unwrap();
     let mut seen_flow = false;
     for k in 0..40 {
         // A wave variable that moves, as a line's would.
-        sim.set_real(port_vr::OUTLET_C, 5e6 + 1e6 * (k as f64 * 0.3).sin())
+        sim.set_real(PORTS[0].c, 5e6 + 1e6 * (k as f64 * 0.3).sin())
             .unwrap();
         sim.do_step(2.5e-4).unwrap();
-        let c = sim.get_real(port_vr::OUTLET_C).unwrap();
+        let c = sim.get_real(PORTS[0].c).unwrap();
         let p = sim.get_real(vr::p).unwrap();
         let q = sim.get_real(vr::q).unwrap();
-        assert_eq!(sim.get_real(port_vr::OUTLET_Q).unwrap(), q);
+        assert_eq!(sim.get_real(PORTS[0].q_line).unwrap(), q);
         assert!((p - c - zc * q).abs() < 1e-5 * c, "p {p}, c {c}, q {q}");
         // The pump's own balance at that pressure.
         let (disp, leak, relief) = (
