@@ -3,8 +3,9 @@
 # the Windows target with mingw-w64 and wine, a Python venv in .venv with the repository's package
 # pcvalve, editable, and the pinned packages of requirements.txt).
 #
-#   make demo    pack the FMUs, produce the report in target/report and the test rig's in
-#                target/report/rig, with the rig's SSP file in target/ssp
+#   make demo    pack the FMUs, produce the report in target/report, the test rig's (direct, SSP
+#                engines and ECCO, hydraulic lines) in target/report/rig with the rig's SSP files
+#                in target/ssp, and small design studies in target/report/study
 #   make test    format and lint checks (Rust and Python), Rust tests, pack the FMUs, the Windows DLLs under wine,
 #                Python tests against the FMUs and the cross-check tree
 #   make fmu     build and pack target/fmu/*.fmu (linux64 and win64 binaries) and the FMI
