@@ -28,18 +28,7 @@ SSP_NAME = "PCFlowControlValveRig_TLM.ssp"
 SYSTEM_NAME = "PCFlowControlValveRig_TLM"
 #: Communication step the annotation asks for, s (below the shortest hose's 1.41 ms delay).
 STEP = 1e-3
-OMS_NS = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
-ET.register_namespace("oms", OMS_NS)
-
-UNITS = [
-    w.Unit("Pa", (("kg", 1), ("m", -1), ("s", -2))),
-    w.Unit("Pa.s/m3", (("kg", 1), ("m", -4), ("s", -1))),
-    w.Unit("m3/s", (("m", 3), ("s", -1))),
-    w.Unit("m3", (("m", 3),)),
-    w.Unit("m", (("m", 1),)),
-    w.Unit("s", (("s", 1),)),
-    w.Unit("1"),
-]
+UNITS = w.si_units("Pa", "Pa.s/m3", "m3/s", "m3", "m", "s", "1")
 
 #: Each hose: its component name, and the (component, port) at its end 1 and end 2.
 HOSES = (
@@ -141,20 +130,6 @@ def parameters(opening: float, hoses: Hoses) -> list[w.Parameter]:
     return out
 
 
-def oms_annotation(step: float = STEP) -> ET.Element:
-    root = ET.Element(f"{{{OMS_NS}}}Annotations")
-    info = ET.SubElement(root, f"{{{OMS_NS}}}SimulationInformation")
-    ET.SubElement(
-        info,
-        f"{{{OMS_NS}}}FixedStepMaster",
-        description="oms-ma",
-        stepSize=repr(step),
-        absoluteTolerance="1e-06",
-        relativeTolerance="1e-06",
-    )
-    return root
-
-
 def system(
     opening: float = 0.3, stop_time: float = 1.0, hoses: Hoses | None = None, fmus=None
 ) -> w.System:
@@ -193,7 +168,7 @@ def system(
         start_time=0.0,
         stop_time=stop_time,
         description="the paper's test rig split at its hoses (transmission-line coupling)",
-        annotations=[("org.openmodelica", oms_annotation())],
+        annotations=[("org.openmodelica", w.oms_annotation(STEP))],
     )
 
 

@@ -66,17 +66,9 @@ STEP = 20e-6
 #: Tolerances written into the OMSimulator annotation.
 ABS_TOL, REL_TOL = 1e-6, 1e-6
 #: Namespace of OMSimulator's annotation.
-OMS_NS = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
+OMS_NS = w.OMS_NS
 
-UNITS = [
-    w.Unit("Pa", (("kg", 1), ("m", -1), ("s", -2))),
-    w.Unit("m3/s", (("m", 3), ("s", -1))),
-    w.Unit("m3", (("m", 3),)),
-    w.Unit("m", (("m", 1),)),
-    w.Unit("N", (("kg", 1), ("m", 1), ("s", -2))),
-    w.Unit("s", (("s", 1),)),
-    w.Unit("1"),
-]
+UNITS = w.si_units("Pa", "m3/s", "m3", "m", "N", "s", "1")
 
 
 def ssp_path() -> Path:
@@ -279,24 +271,6 @@ def configurations() -> tuple[Configuration, ...]:
     return tuple(configs)
 
 
-def oms_annotation(step: float = STEP) -> ET.Element:
-    """OMSimulator's system annotation: a fixed-step master with the step and tolerances."""
-    root = ET.Element(f"{{{OMS_NS}}}Annotations")
-    info = ET.SubElement(root, f"{{{OMS_NS}}}SimulationInformation")
-    ET.SubElement(
-        info,
-        f"{{{OMS_NS}}}FixedStepMaster",
-        description="oms-ma",
-        stepSize=repr(step),
-        absoluteTolerance=repr(ABS_TOL),
-        relativeTolerance=repr(REL_TOL),
-    )
-    return root
-
-
-ET.register_namespace("oms", OMS_NS)
-
-
 def rig_system(
     configs: tuple[Configuration, ...] | None = None,
     plan: Sweep = Sweep(),
@@ -345,7 +319,7 @@ def rig_system(
         start_time=0.0,
         stop_time=plan.duration,
         description="the paper's test rig (Fig. 7): pump, accumulator node, bypass, PC valve",
-        annotations=[("org.openmodelica", oms_annotation(step))],
+        annotations=[("org.openmodelica", w.oms_annotation(step, ABS_TOL, REL_TOL))],
     )
 
 

@@ -71,6 +71,48 @@ class Unit:
     offset: float = 0.0
 
 
+#: The units of the project's FMUs, by name, in SI base units.
+SI_UNITS = {
+    u.name: u
+    for u in (
+        Unit("Pa", (("kg", 1), ("m", -1), ("s", -2))),
+        Unit("Pa.s/m3", (("kg", 1), ("m", -4), ("s", -1))),
+        Unit("m3/s", (("m", 3), ("s", -1))),
+        Unit("m3", (("m", 3),)),
+        Unit("m", (("m", 1),)),
+        Unit("N", (("kg", 1), ("m", 1), ("s", -2))),
+        Unit("s", (("s", 1),)),
+        Unit("1"),
+    )
+}
+
+
+def si_units(*names: str) -> list[Unit]:
+    """The units `names` of `SI_UNITS`, in that order."""
+    return [SI_UNITS[n] for n in names]
+
+
+#: Namespace of OMSimulator's system annotation (`ssc:Annotation type="org.openmodelica"`).
+OMS_NS = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
+ET.register_namespace("oms", OMS_NS)
+
+
+def oms_annotation(step: float, abs_tol: float = 1e-6, rel_tol: float = 1e-6) -> ET.Element:
+    """OMSimulator's system annotation: a fixed-step master with the step (s) and tolerances.
+    OMSimulator loads an SSD only with it; other engines ignore it."""
+    root = ET.Element(f"{{{OMS_NS}}}Annotations")
+    info = ET.SubElement(root, f"{{{OMS_NS}}}SimulationInformation")
+    ET.SubElement(
+        info,
+        f"{{{OMS_NS}}}FixedStepMaster",
+        description="oms-ma",
+        stepSize=repr(step),
+        absoluteTolerance=repr(abs_tol),
+        relativeTolerance=repr(rel_tol),
+    )
+    return root
+
+
 @dataclass(frozen=True)
 class Connector:
     """A Real connector of a component: `name` is the FMU's variable, `kind` `input`,
