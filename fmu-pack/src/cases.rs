@@ -12,6 +12,14 @@ use crate::sim::{Settings, Table};
 /// Atmospheric pressure in Pa; the FMUs' pressures are absolute.
 const P_ATM: f64 = 101_325.0;
 
+/// The flow the line's case delivers into end 1, m^3/s (10 L/min).
+const LINE_Q: f64 = 10.0 / 60_000.0;
+/// The impedance `Zc + R / 2` at the ends of the default line (1 m, 10 mm, 0.9 GPa, water at
+/// 27.5 degC), Pa s/m^3: the line's case gives end 1's pressure from it. Until the wave
+/// reflected at end 2 returns (2 T), end 1's pressure is `P_ATM + Zc1 q1` and end 2's (closed)
+/// does not reach end 1, so the case holds both port pressures constant.
+const LINE_ZC1: f64 = 1.205_896_235_328e10;
+
 /// One reference case.
 #[derive(Debug, Clone, Copy)]
 pub struct Case {
@@ -180,16 +188,21 @@ pub const CASES: &[Case] = &[
         fmu: "HydraulicLine",
         name: "HydraulicLine",
         summary: "The default 1 m hose closed at end 2 (q2 = 0) while 10 L/min are delivered into \
-                  end 1 from 0 s: the pressure wave reaches end 2 after T = 1.05 ms, doubles \
-                  there on reflection, and the pressures rise by 2 Zc q every round trip (about 4 MPa).",
+                  end 1 from 0 s: the pressure wave 2 Zc q (2 MPa) reaches end 2 after \
+                  T = 1.05 ms and doubles there on reflection. End 1 reports its pressure \
+                  p1_port = 101325 Pa + Zc1 q1 (Zc1 = 1.2059e10 Pa s/m3 of the default line), \
+                  which holds until the reflection returns at 2 T, where the case ends.",
         settings: Settings {
             start: 0.0,
-            stop: 0.01,
+            stop: 0.002,
             step: 1e-5,
             rel_tol: 1e-6,
         },
-        input_names: &["q1", "q2"],
-        input_rows: &[&[0.0, 10.0 / 60_000.0, 0.0], &[0.01, 10.0 / 60_000.0, 0.0]],
+        input_names: &["q1", "q2", "p1_port", "p2_port"],
+        input_rows: &[
+            &[0.0, LINE_Q, 0.0, P_ATM + LINE_ZC1 * LINE_Q, P_ATM],
+            &[0.002, LINE_Q, 0.0, P_ATM + LINE_ZC1 * LINE_Q, P_ATM],
+        ],
         outputs: &["c1", "c2", "p1", "p2", "Zc1"],
         output_every: 1,
     },

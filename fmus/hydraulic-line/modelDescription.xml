@@ -17,7 +17,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HydraulicLine"
-  guid="{8cad30cd-bcf6-8611-a255-d260772c5a95}"
+  guid="{30191e87-369c-8805-8200-8331ee139653}"
   description="Hydraulic line (hose or pipe) as a transmission-line (TLM) element: a lossless wave delay T = L / a with the laminar resistance lumped in halves at both ends; C-type ends (outputs the wave variable c and the characteristic impedance Zc, inputs the flow q delivered into the line)"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -132,107 +132,118 @@
       <Real declaredType="VolumeFlowRate" start="0" min="-1" max="1"/>
     </ScalarVariable>
 
-    <!-- ================= outputs (100..) ================= -->
     <!-- 3 -->
+    <ScalarVariable name="p1_port" valueReference="3" causality="input" variability="continuous"
+        description="Pressure of the port at end 1 as the component there computed it, p1_port = c + Zc1 q1 with the wave c it was given; with q1 it makes the wave that leaves end 1, w1 = p1_port + (Zc - R/2) q1, so the wave is the one the component sent whichever wave the master gave it">
+      <Real declaredType="Pressure" start="101325"/>
+    </ScalarVariable>
+    <!-- 4 -->
+    <ScalarVariable name="p2_port" valueReference="4" causality="input" variability="continuous"
+        description="Pressure of the port at end 2 as the component there computed it, p2_port = c + Zc2 q2 with the wave c it was given; with q2 it makes the wave that leaves end 2, w2 = p2_port + (Zc - R/2) q2">
+      <Real declaredType="Pressure" start="101325"/>
+    </ScalarVariable>
+
+    <!-- ================= outputs (100..) ================= -->
+    <!-- 5 -->
     <ScalarVariable name="c1" valueReference="100" causality="output" variability="continuous" initial="calculated"
         description="Wave variable at end 1: the pressure there is p1 = c1 + Zc1 q1; c1(t) = c2(t - T) + 2 Zc q2(t - T)">
       <Real declaredType="Pressure"/>
     </ScalarVariable>
-    <!-- 4 -->
+    <!-- 6 -->
     <ScalarVariable name="Zc1" valueReference="101" causality="output" variability="continuous" initial="calculated"
         description="Impedance seen at end 1: Zc + R / 2 (Zc without friction); constant over the run">
       <Real declaredType="Impedance"/>
     </ScalarVariable>
-    <!-- 5 -->
+    <!-- 7 -->
     <ScalarVariable name="c2" valueReference="102" causality="output" variability="continuous" initial="calculated"
         description="Wave variable at end 2: the pressure there is p2 = c2 + Zc2 q2; c2(t) = c1(t - T) + 2 Zc q1(t - T)">
       <Real declaredType="Pressure"/>
     </ScalarVariable>
-    <!-- 6 -->
+    <!-- 8 -->
     <ScalarVariable name="Zc2" valueReference="103" causality="output" variability="continuous" initial="calculated"
         description="Impedance seen at end 2: Zc + R / 2 (Zc without friction); constant over the run">
       <Real declaredType="Impedance"/>
     </ScalarVariable>
-    <!-- 7 -->
+    <!-- 9 -->
     <ScalarVariable name="p1" valueReference="104" causality="output" variability="continuous" initial="calculated"
         description="Pressure at end 1, absolute, c1 + Zc1 q1">
       <Real declaredType="Pressure"/>
     </ScalarVariable>
-    <!-- 8 -->
+    <!-- 10 -->
     <ScalarVariable name="p2" valueReference="105" causality="output" variability="continuous" initial="calculated"
         description="Pressure at end 2, absolute, c2 + Zc2 q2">
       <Real declaredType="Pressure"/>
     </ScalarVariable>
 
     <!-- ================= line. (1000..) ================= -->
-    <!-- 9 -->
+    <!-- 11 -->
     <ScalarVariable name="line.L" valueReference="1000" causality="parameter" variability="fixed" initial="exact"
         description="Length of the line (must be positive)">
       <Real declaredType="Length" start="1" min="0"/>
     </ScalarVariable>
-    <!-- 10 -->
+    <!-- 12 -->
     <ScalarVariable name="line.d" valueReference="1001" causality="parameter" variability="fixed" initial="exact"
         description="Inner diameter of the line (must be positive)">
       <Real declaredType="Diameter" start="0.01" min="0"/>
     </ScalarVariable>
-    <!-- 11 -->
+    <!-- 13 -->
     <ScalarVariable name="line.beta_eff" valueReference="1002" causality="parameter" variability="fixed" initial="exact"
         description="Effective bulk modulus of the liquid in the line including the wall's compliance (0.9 GPa: a reinforced hose with water); sets the wave speed a = sqrt(beta_eff / rho) (must be positive)">
       <Real declaredType="BulkModulus" start="0.9e9"/>
     </ScalarVariable>
-    <!-- 12 -->
+    <!-- 14 -->
     <ScalarVariable name="line.friction" valueReference="1003" causality="parameter" variability="fixed" initial="exact"
         description="Whether the line has laminar (Hagen-Poiseuille) friction, R = 128 mu L / (pi d^4), lumped in halves at both ends; false: lossless">
       <Boolean start="true"/>
     </ScalarVariable>
 
-    <!-- 13 -->
+    <!-- 15 -->
     <ScalarVariable name="line.tau" valueReference="1004" causality="parameter" variability="fixed" initial="exact"
         description="Time constant of the wave attenuation: each wave passes a first-order low-pass on its way through the line (the hose wall's viscoelastic damping, which grows with frequency; a steady flow is not changed); 0: no attenuation">
       <Real declaredType="Time" start="0" min="0"/>
     </ScalarVariable>
 
     <!-- ================= fluid. (1100..) ================= -->
-    <!-- 14 -->
+    <!-- 16 -->
     <ScalarVariable name="fluid.rho" valueReference="1100" causality="parameter" variability="fixed" initial="exact"
         description="Density of the water (27.5 degC, as the PC valve FMU) (must be positive)">
       <Real declaredType="Density" start="996.4"/>
     </ScalarVariable>
-    <!-- 15 -->
+    <!-- 17 -->
     <ScalarVariable name="fluid.mu" valueReference="1101" causality="parameter" variability="fixed" initial="exact"
         description="Dynamic viscosity of the water (27.5 degC, as the PC valve FMU), for the laminar friction">
       <Real declaredType="Viscosity" start="0.841e-3" min="0"/>
     </ScalarVariable>
 
     <!-- ================= init. (1200..) ================= -->
-    <!-- 16 -->
+    <!-- 18 -->
     <ScalarVariable name="init.p" valueReference="1200" causality="parameter" variability="fixed" initial="exact"
         description="Pressure at end 1 at the start, absolute; the line starts in the steady state with the flow init.q">
       <Real declaredType="Pressure" start="101325" min="0"/>
     </ScalarVariable>
-    <!-- 17 -->
+    <!-- 19 -->
     <ScalarVariable name="init.q" valueReference="1201" causality="parameter" variability="fixed" initial="exact"
         description="Steady flow from end 1 to end 2 at the start (q1 = -q2 = init.q before the first step)">
       <Real declaredType="VolumeFlowRate" start="0" min="-1" max="1"/>
     </ScalarVariable>
 
     <!-- ================= calculated parameters (1300..) ================= -->
-    <!-- 18 -->
+    <!-- 20 -->
     <ScalarVariable name="a" valueReference="1300" causality="calculatedParameter" variability="fixed" initial="calculated"
         description="Wave speed, sqrt(line.beta_eff / fluid.rho)">
       <Real declaredType="Velocity"/>
     </ScalarVariable>
-    <!-- 19 -->
+    <!-- 21 -->
     <ScalarVariable name="T" valueReference="1301" causality="calculatedParameter" variability="fixed" initial="calculated"
         description="Wave delay, line.L / a: the longest communication step the line takes (a longer one is discarded)">
       <Real declaredType="Time"/>
     </ScalarVariable>
-    <!-- 20 -->
+    <!-- 22 -->
     <ScalarVariable name="Zc" valueReference="1302" causality="calculatedParameter" variability="fixed" initial="calculated"
         description="Characteristic impedance of the lossless line, rho a / A with A = pi d^2 / 4">
       <Real declaredType="Impedance"/>
     </ScalarVariable>
-    <!-- 21 -->
+    <!-- 23 -->
     <ScalarVariable name="R" valueReference="1303" causality="calculatedParameter" variability="fixed" initial="calculated"
         description="Laminar resistance of the whole line, 128 mu L / (pi d^4) (0 without friction)">
       <Real declaredType="Impedance"/>
@@ -240,26 +251,26 @@
   </ModelVariables>
 
   <ModelStructure>
-    <!-- dependencies: inputs 1 q1, 2 q2; "" = through the line's history only. -->
+    <!-- dependencies: inputs 1 q1, 2 q2, 3 p1_port, 4 p2_port; "" = through the line's history only. -->
     <Outputs>
-      <Unknown index="3" dependencies=""/> <!-- c1 -->
-      <Unknown index="4" dependencies=""/> <!-- Zc1 -->
-      <Unknown index="5" dependencies=""/> <!-- c2 -->
-      <Unknown index="6" dependencies=""/> <!-- Zc2 -->
-      <Unknown index="7" dependencies="1" dependenciesKind="dependent"/> <!-- p1 -->
-      <Unknown index="8" dependencies="2" dependenciesKind="dependent"/> <!-- p2 -->
+      <Unknown index="5" dependencies=""/> <!-- c1 -->
+      <Unknown index="6" dependencies=""/> <!-- Zc1 -->
+      <Unknown index="7" dependencies=""/> <!-- c2 -->
+      <Unknown index="8" dependencies=""/> <!-- Zc2 -->
+      <Unknown index="9" dependencies="1" dependenciesKind="dependent"/> <!-- p1 -->
+      <Unknown index="10" dependencies="2" dependenciesKind="dependent"/> <!-- p2 -->
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="3"/>
-      <Unknown index="4"/>
       <Unknown index="5"/>
       <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

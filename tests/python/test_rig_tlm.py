@@ -48,6 +48,9 @@ def test_a_flow_step_arrives_after_the_delay_and_doubles_at_the_closed_end():
         inst.set({"q1": q, "q2": 0.0})
         p2 = []
         for k in range(12):
+            # Each end reports the pressure it solved with the wave it was given.
+            c1, c2 = inst.get("c1", "c2")
+            inst.set({"p1_port": c1 + zc * q, "p2_port": c2})
             p2.append(inst.get("p2")[0])
             inst.step(k * h, h)
         # Closed end: nothing before T, the incident wave Zc q and its reflection after it.
@@ -129,18 +132,74 @@ def test_the_master_changes_the_result_only_within_the_tolerance(runs):
 
 def test_the_ssp_file_of_the_rig_with_lines_validates_and_joins_every_port(tmp_path):
     from pcvalve.rig import tlm_ssp
+    from pcvalve.ssp.engines import bound_parameter_set
     from pcvalve.ssp.validate import schema_errors
 
     path = tlm_ssp.write(tmp_path / tlm_ssp.SSP_NAME)
     assert schema_errors(path) == []
-    values = tlm_ssp.read_values(path)
+    values = bound_parameter_set(path)
     ends = {(c.end_element, c.end_connector) for c in tlm_ssp.connections()}
     for comp in tlm_ssp.components():
         for k in comp.connectors:
             if k.kind == "input":
-                # Every input is fed by a connection and starts at the steady state's value.
+                # Every declared input is fed by a connection (fmpy's runner sets each one).
                 assert (comp.name, k.name) in ends, (comp.name, k.name)
-                if not k.name.startswith("q"):
+                if k.name.endswith((".c", ".Zc")):
                     assert f"{comp.name}.{k.name}" in values
-    # The ports start with their lines' impedances, not as pressure sources.
+    # The ports start with their lines' impedances, not as pressure sources, at rest.
     assert values["valve.inlet.Zc"] > 1e9 and values["node.pump.Zc"] > 1e9
+    assert values["node.init.p"] == values["line_valve.init.p"] == values["valve.inlet.c"]
+
+
+#: The window of the SSP engines' runs: the pump's run-up from rest (0.2 s) and the fully open
+#: rig after it, s.
+T_SSP = 0.3
+#: The largest lag of a Jacobi engine in libcosim's order (outputs read right after the step):
+#: the repository's Jacobi lag (3 steps) and one more, since the lines get the flows computed
+#: with the waves of the point before.
+LAG_ENGINE_STEPS = 4
+
+
+@pytest.fixture(scope="module")
+def ssp_runs(tmp_path_factory):
+    from pcvalve.rig import tlm_ssp
+    from pcvalve.rig.system import RigSetup
+    from pcvalve.rig.tlm import TlmMaster, run_up
+    from pcvalve.ssp import engines
+
+    path = tlm_ssp.write(tmp_path_factory.mktemp("ssp") / tlm_ssp.SSP_NAME)
+    opening = engines.schedule(engines.bound_parameter_set(path))
+
+    def master(scheme: str, h: float):
+        tr = TlmMaster(RigSetup(), scheme, h, rest=True, pump_speed=run_up).run(T_SSP, opening)
+        assert tr.ok, tr.failure
+        return tr
+
+    return {
+        "fine": master("jacobi", H_FINE),
+        "jacobi": master("jacobi", 1e-3),
+        "gauss-seidel": master("gauss-seidel", 1e-3),
+        "fmpy": engines.run_fmpy(path, T_SSP, 1e-3, signals=tlm_ssp.SIGNALS),
+        "libcosim": engines.run_libcosim(path, T_SSP, 1e-3, signals=tlm_ssp.SIGNALS),
+    }
+
+
+@pytest.mark.parametrize("engine", ["fmpy", "libcosim", "jacobi", "gauss-seidel"])
+def test_the_ssp_file_at_1_ms_agrees_with_the_fine_step_run_from_rest(ssp_runs, engine):
+    fine, run = ssp_runs["fine"], ssp_runs[engine]
+    a = tlm_report.accuracy(run, fine)
+    lag = (LAG_ENGINE_STEPS if engine in ("fmpy", "libcosim") else LAG_STEPS[engine]) * 1e-3
+    assert a.p_mean_rms < shift(fine, "p", lag), a
+    assert a.q_mean_rms < shift(fine, "q_d", lag), a
+    # The pump ran up and the valve took its flow (the comparison is not of a rest).
+    assert run["q_d"][-1] > 0.5 * fine["q_d"].max()
+    assert run["p"][-1] - fine["p"][0] > 0.5 * (fine["p"].max() - fine["p"][0])
+
+
+def test_the_ssp_engines_change_the_result_only_within_the_tolerance(ssp_runs):
+    fine = ssp_runs["fine"]
+    lag = LAG_ENGINE_STEPS * 1e-3
+    for a, b in (("fmpy", "libcosim"), ("jacobi", "gauss-seidel")):
+        d = tlm_report.accuracy(ssp_runs[a], ssp_runs[b])
+        assert d.p_mean_rms < shift(fine, "p", lag), (a, b, d)
+        assert d.q_mean_rms < shift(fine, "q_d", lag), (a, b, d)

@@ -40,8 +40,17 @@
 //! # Sampling
 //!
 //! The line is a discrete-time element at the communication points. At the start of each step
-//! (at `t_k`, with the inputs the master set) it stores the two outgoing waves
-//! `w1 = c1 + 2 Zc q1` and `w2 = c2 + 2 Zc q2`; its outputs at any `t` are `c1(t) = w2(t - T)`
+//! (at `t_k`, with the inputs the master set) it stores the two outgoing waves from what the
+//! components at its ends report, their flow `q` into the line and their port pressure
+//! `p_port`: `w1 = p1_port + (Zc - R/2) q1` (the lossless line's end pressure
+//! `p1_port - (R/2) q1` plus `Zc q1`), likewise `w2`. A component that solved its port with the
+//! wave `c1` the line gave at `t_k` reports `p1_port = c1 + Zc1 q1`, and then `w1 = c1 + 2 Zc q1`.
+//! Masters that read a component's outputs right after its step, before they set its new
+//! inputs (fmpy's SSP runner, libcosim's fixed-step algorithm), hand the line flows that the
+//! component computed with the wave of the previous point; the wave it sent is still
+//! `p_port + (Zc - R/2) q`, whereas `c1(t_k) + 2 Zc q1` would add the change of the arriving
+//! wave over one step to the outgoing one, a reflection that grows (measured in libcosim at
+//! 1 ms: the valve's inlet below zero absolute after 60 steps). Its outputs at any `t` are `c1(t) = w2(t - T)`
 //! and `c2(t) = w1(t - T)`, linear between the stored samples. A step `h <= T` never needs a
 //! wave the line has not stored yet, so the outputs never depend on the inputs of the same
 //! instant (no direct feedthrough of `c`, `Zc`): any master, Jacobi or Gauss-Seidel, gets the
@@ -125,6 +134,10 @@ pub struct Inputs {
     pub q1: f64,
     /// Flow delivered into the line at end 2, m^3/s.
     pub q2: f64,
+    /// Pressure of the port at end 1 as the component there computed it, absolute, Pa.
+    pub p1_port: f64,
+    /// Pressure of the port at end 2 as the component there computed it, absolute, Pa.
+    pub p2_port: f64,
 }
 
 /// Outputs.
@@ -349,13 +362,18 @@ impl Line {
 
     /// The inputs in the order of [`HybridModel::INPUTS`].
     fn inputs_of(u: &[f64]) -> Inputs {
-        Inputs { q1: u[0], q2: u[1] }
+        Inputs {
+            q1: u[0],
+            q2: u[1],
+            p1_port: u[2],
+            p2_port: u[3],
+        }
     }
 }
 
 impl HybridModel<0> for Line {
     const DESCRIPTION: &'static hybrid_model::Description = &table::DESCRIPTION;
-    const INPUTS: &'static [u32] = &[vr::q1, vr::q2];
+    const INPUTS: &'static [u32] = &[vr::q1, vr::q2, vr::p1_port, vr::p2_port];
     type Mode = ();
 
     fn new() -> Self {
@@ -441,7 +459,8 @@ impl HybridModel<0> for Line {
     }
 
     /// Refuses a step longer than the delay `T`; else stores the outgoing waves at the step's
-    /// start, `w = c + 2 Zc q`, and drops the samples no later output needs.
+    /// start, `w = p_port + (Zc - R/2) q` (the module documentation), and drops the samples no
+    /// later output needs.
     fn begin_step(&mut self, at: &At<'_, 0>, h_s: f64) -> ModelResult<()> {
         let d = self.derived();
         if h_s > d.T * (1.0 + STEP_TOLERANCE) {
@@ -454,10 +473,10 @@ impl HybridModel<0> for Line {
             ));
         }
         let u = Self::inputs_of(at.u);
-        let [c1, c2] = self.waves(at.t);
-        self.filtered = [c1, c2];
+        self.filtered = self.waves(at.t);
         self.t_filter = at.t;
-        let sample = [at.t, c1 + 2.0 * d.Zc * u.q1, c2 + 2.0 * d.Zc * u.q2];
+        let z_out = d.Zc - 0.5 * d.R;
+        let sample = [at.t, u.p1_port + z_out * u.q1, u.p2_port + z_out * u.q2];
         let tol = STEP_TOLERANCE * d.T;
         while self.history.back().is_some_and(|s| s[0] >= at.t - tol) {
             self.history.pop_back();

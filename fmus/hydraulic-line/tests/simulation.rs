@@ -49,8 +49,8 @@ fn line(params: &[(u32, f64)], friction: bool) -> Sim {
     sim
 }
 
-/// One communication point: the ends' flows from the line's outputs (the line's outputs do not
-/// depend on its inputs), set as inputs; returns `(t, p1, q1, p2, q2)`.
+/// One communication point: the ends' flows and port pressures from the line's outputs (the
+/// line's outputs do not depend on its inputs), set as inputs; returns `(t, p1, q1, p2, q2)`.
 fn exchange(sim: &mut Sim, e1: End, e2: End) -> [f64; 5] {
     let (c1, z1) = (
         sim.get_real(vr::c1).unwrap(),
@@ -63,6 +63,9 @@ fn exchange(sim: &mut Sim, e1: End, e2: End) -> [f64; 5] {
     let (q1, q2) = (e1.flow(c1, z1), e2.flow(c2, z2));
     sim.set_real(vr::q1, q1).unwrap();
     sim.set_real(vr::q2, q2).unwrap();
+    // Each end reports the pressure it solved with the wave it was given.
+    sim.set_real(vr::p1_port, c1 + z1 * q1).unwrap();
+    sim.set_real(vr::p2_port, c2 + z2 * q2).unwrap();
     let (p1, p2) = (sim.get_real(vr::p1).unwrap(), sim.get_real(vr::p2).unwrap());
     assert_eq!(c1, sim.get_real(vr::c1).unwrap(), "c1 depends on q1");
     [sim.time(), p1, q1, p2, q2]

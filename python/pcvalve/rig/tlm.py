@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -94,16 +95,36 @@ class Hoses:
         return self.delay(min(self.lengths()))
 
 
-class TlmRig:
-    """The seven instances at the steady state of a bypass opening."""
+#: The pump's rated shaft speed, rad/s (1450 rpm, ``PistonPump``'s start value of ``n``).
+N_RATED = 1450 * 2 * math.pi / 60
+#: Run-up of the pump's motor from rest to the rated speed, s: the start of the rig with lines
+#: from rest (``rig.tlm_ssp``), well inside the sweep's fully open first second.
+RUN_UP_S = 0.2
 
-    def __init__(self, setup: RigSetup, hoses: Hoses, opening: float, tag: str = "tlm"):
+
+def run_up(t: float) -> float:
+    """The pump's shaft speed during the run-up from rest, rad/s: linear to ``N_RATED`` in
+    ``RUN_UP_S``."""
+    return N_RATED * min(max(t / RUN_UP_S, 0.0), 1.0)
+
+
+class TlmRig:
+    """The seven instances at the steady state of a bypass opening, or with ``rest`` at rest:
+    everything at the tank's pressure, no flow, the pump standing (``n`` = 0; the master's
+    ``pump_speed`` runs it up), as the SSP file ``rig.tlm_ssp`` starts."""
+
+    def __init__(
+        self, setup: RigSetup, hoses: Hoses, opening: float, tag: str = "tlm", rest: bool = False
+    ):
         self.hoses = hoses
-        with SteadyState(setup) as steady:
-            p0 = steady.pressure(opening)
-            q_pump = steady.pump_mean_flow(p0)
-            q_valve = steady.valve_flow(p0)
-            q_bypass = steady.bypass_flow(p0, opening)
+        if rest:
+            p0, q_pump, q_valve, q_bypass = P_ATM_PA, 0.0, 0.0, 0.0
+        else:
+            with SteadyState(setup) as steady:
+                p0 = steady.pressure(opening)
+                q_pump = steady.pump_mean_flow(p0)
+                q_valve = steady.valve_flow(p0)
+                q_bypass = steady.bypass_flow(p0, opening)
         #: Node pressure at the start, Pa.
         self.p0 = p0
         self.lines = []
@@ -134,6 +155,7 @@ class TlmRig:
         self.pump.initialize(
             {
                 **setup.start_values("PistonPump"),
+                **({"n": 0.0} if rest else {}),
                 "outlet.c": w[lp][0],
                 "outlet.Zc": w[lp][1],
             }
@@ -191,18 +213,31 @@ class TlmRig:
 class TlmMaster:
     """Runs the rig with lines with one master (``SCHEMES``) at a fixed step ``h`` (s)."""
 
-    def __init__(self, setup: RigSetup, scheme: str, h: float, hoses: Hoses = Hoses()):
+    def __init__(
+        self,
+        setup: RigSetup,
+        scheme: str,
+        h: float,
+        hoses: Hoses = Hoses(),
+        rest: bool = False,
+        pump_speed: Callable[[float], float] | None = None,
+    ):
         if scheme not in SCHEMES:
             raise ValueError(f"unknown scheme {scheme!r}; one of {SCHEMES}")
         self.setup = setup
         self.scheme = scheme
         self.h = h
         self.hoses = hoses
+        #: Start at rest (``TlmRig``) rather than in the steady state of the first opening.
+        self.rest = rest
+        #: The pump's shaft speed as a function of time, rad/s (None: its rated speed).
+        self.pump_speed = pump_speed
 
     def run(self, t_end: float, opening: Opening | Operator, record_every: int = 1) -> Trace:
-        """As ``rig.master.Master.run``: from the steady state of the opening at the start to
-        ``t_end``, recording every ``record_every``-th communication point."""
-        rig = TlmRig(self.setup, self.hoses, opening.initial(), tag=f"{self.scheme}@{self.h:g}")
+        """As ``rig.master.Master.run``: from the steady state of the opening at the start (or
+        at rest) to ``t_end``, recording every ``record_every``-th communication point."""
+        tag = f"{self.scheme}@{self.h:g}"
+        rig = TlmRig(self.setup, self.hoses, opening.initial(), tag=tag, rest=self.rest)
         try:
             return self._run(rig, t_end, opening, record_every)
         finally:
@@ -214,8 +249,9 @@ class TlmMaster:
         lp, lv, lb = rig.lines
         pump, node, bypass, valve = rig.pump, rig.node, rig.bypass, rig.valve
         waves = [line.reader(["c1", "Zc1", "c2", "Zc2"]) for line in rig.lines]
-        line_in = [line.writer(["q1", "q2"]) for line in rig.lines]
+        line_in = [line.writer(["q1", "q2", "p1_port", "p2_port"]) for line in rig.lines]
         pump_in = pump.writer(["outlet.c", "outlet.Zc"])
+        speed_in = pump.writer(["n"])
         pump_out = pump.reader(["outlet.q", "p", "vol"])
         node_in = node.writer(["pump.c", "pump.Zc", "valve.c", "valve.Zc", "bypass.c", "bypass.Zc"])
         node_out = node.reader(["pump.q", "valve.q", "bypass.q", "p"])
@@ -223,7 +259,7 @@ class TlmMaster:
         valve_out = valve.reader(["inlet.q", "q_u", "q_d", "x", "p_u", "vol_d"])
         bypass_in = bypass.writer(["inlet.c", "inlet.Zc", "opening"])
         bypass_rate = bypass.rate_writer(["opening"])
-        bypass_out = bypass.reader(["inlet.q", "q", "vol"])
+        bypass_out = bypass.reader(["inlet.q", "q", "vol", "p_u"])
 
         def step(slave, t):
             try:
@@ -245,9 +281,9 @@ class TlmMaster:
             qn_pump, qn_valve, qn_bypass, p = node_out()
             vq = valve_out()
             bq = bypass_out()
-            line_in[0]([q_pump, qn_pump])
-            line_in[1]([qn_valve, vq[0]])
-            line_in[2]([qn_bypass, bq[0]])
+            line_in[0]([q_pump, qn_pump, p_pump, p])
+            line_in[1]([qn_valve, vq[0], p, vq[4]])
+            line_in[2]([qn_bypass, bq[0], p, bq[3]])
             return (p, q_pump, p_pump, vol_pump, vq, bq)
 
         failure = None
@@ -258,6 +294,8 @@ class TlmMaster:
                 t = k * h
                 s, s_dot = opening(t, p_node)
                 s_dot = min(max(s_dot, -s / h), (1.0 - s) / h)
+                if self.pump_speed is not None:
+                    speed_in([self.pump_speed(t)])
                 p_node, q_pump, p_pump, vol_pump, vq, bq = exchange(t, s)
                 if k % record_every == 0:
                     rows.append(

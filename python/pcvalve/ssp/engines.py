@@ -88,24 +88,37 @@ def _fmpy_set(values: dict) -> ParameterSet:
     return ps
 
 
-def run_fmpy(ssp: Path, t_end: float, h: float, config_file: str | None = None) -> dict:
+def run_fmpy(
+    ssp: Path,
+    t_end: float,
+    h: float,
+    config_file: str | None = None,
+    signals: dict[str, tuple[str, str]] = SIGNALS,
+) -> dict:
     """fmpy's SSP runner from 0 to `t_end` at step `h` with the SSD's bound values, or with
-    the configuration `resources/<config_file>` instead; signals at `h, 2h, ...`."""
+    the configuration `resources/<config_file>` instead; `signals` (name -> component,
+    connector) at `h, 2h, ...`."""
     values = read_parameter_set(ssp, config_file) if config_file else bound_parameter_set(ssp)
     wall = time.perf_counter()
     r = simulate_ssp(str(ssp), stop_time=t_end, step_size=h, parameter_set=_fmpy_set(values))
     wall = time.perf_counter() - wall
     n = int(round(t_end / h))
-    data = {name: np.asarray(r[f"{c}.{k}"][:n], dtype=float) for name, (c, k) in SIGNALS.items()}
+    data = {name: np.asarray(r[f"{c}.{k}"][:n], dtype=float) for name, (c, k) in signals.items()}
     data["t"] = (np.arange(n) + 1) * h
     data["wall_s"] = np.array(wall)
     return data
 
 
-def run_libcosim(ssp: Path, t_end: float, h: float, config_file: str | None = None) -> dict:
+def run_libcosim(
+    ssp: Path,
+    t_end: float,
+    h: float,
+    config_file: str | None = None,
+    signals: dict[str, tuple[str, str]] = SIGNALS,
+) -> dict:
     """libcosim's SSP loader on the archive, fixed step `h` to `t_end`, with the SSD's bound
     values, or with the configuration `resources/<config_file>` set as initial values on top;
-    signals after every step."""
+    `signals` (name -> component, variable) after every step."""
     log_output_level(CosimLogLevel.WARNING)
     step_ns = round(h * NS)
     if abs(step_ns / NS - h) > 1e-15:
@@ -132,10 +145,10 @@ def run_libcosim(ssp: Path, t_end: float, h: float, config_file: str | None = No
     if not execution.add_observer(observer=observer):
         raise RuntimeError("libcosim: cannot add the observer")
     by_comp: dict[str, list[tuple[str, int]]] = {}
-    for name, (comp, con) in SIGNALS.items():
+    for name, (comp, con) in signals.items():
         by_comp.setdefault(comp, []).append((name, variables[comp][con].reference))
     n = int(round(t_end / h))
-    rows = {name: np.empty(n) for name in SIGNALS}
+    rows = {name: np.empty(n) for name in signals}
     wall = time.perf_counter()
     for k in range(n):
         if not execution.step():

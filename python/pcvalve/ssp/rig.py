@@ -211,11 +211,18 @@ def parameters(config: Configuration, plan: Sweep) -> list[w.Parameter]:
         p("bypass.p_u", p0, "Pa"),
         p("bypass.p_d", P_ATM_PA, "Pa"),
         p("bypass.opening", table[0][1], "1"),
-        p("schedule.n", len(table)),
     ]
+    out += table_parameters("schedule", table)
+    out += table_parameters("tank", [(0.0, P_ATM_PA)])
+    return out
+
+
+def table_parameters(component: str, table: list[tuple[float, float]]) -> list[w.Parameter]:
+    """The parameters of a `TableSource` component for the breakpoints `(t, y)`."""
+    p = w.Parameter
+    out = [p(f"{component}.n", len(table))]
     for i, (t, y) in enumerate(table, start=1):
-        out += [p(f"schedule.t_{i}", t, "s"), p(f"schedule.y_{i}", y)]
-    out += [p("tank.n", 1), p("tank.t_1", 0.0, "s"), p("tank.y_1", P_ATM_PA)]
+        out += [p(f"{component}.t_{i}", t, "s"), p(f"{component}.y_{i}", y)]
     return out
 
 
@@ -284,20 +291,7 @@ def rig_system(
     default, others = configs[0], configs[1:]
     # The default is bound on each component (libcosim reads component bindings only).
     values = parameters(default, plan)
-    sets = [
-        w.ParameterSet(
-            name=f"{default.name}.{comp}",
-            file=f"{Path(default.file).stem}_{comp}.ssv",
-            parameters=[
-                w.Parameter(p.name.partition(".")[2], p.value, p.unit)
-                for p in values
-                if p.name.partition(".")[0] == comp
-            ],
-            component=comp,
-            description=f"{default.description}: {comp}",
-        )
-        for comp in COMPONENTS
-    ]
+    sets = w.component_sets(values, COMPONENTS, Path(default.file).stem, default.description)
     # Every configuration, the default too, also as one unbound set of the whole system: what
     # an engine that takes one parameter set (fmpy) is given.
     sets += [
@@ -360,5 +354,6 @@ __all__ = [
     "rig_system",
     "schedule_table",
     "ssp_path",
+    "table_parameters",
     "write",
 ]

@@ -82,6 +82,7 @@ SI_UNITS = {
         Unit("m", (("m", 1),)),
         Unit("N", (("kg", 1), ("m", 1), ("s", -2))),
         Unit("s", (("s", 1),)),
+        Unit("rad/s", (("rad", 1), ("s", -1))),
         Unit("1"),
     )
 }
@@ -163,6 +164,28 @@ class ParameterSet:
     component: str | None = None
     bound: bool = True
     description: str | None = None
+
+
+def component_sets(
+    values: Sequence[Parameter], components: Iterable[str], name: str, description: str
+) -> list[ParameterSet]:
+    """The values of a whole system (named `<component>.<variable>`) as one bound set per
+    component, `resources/<name>_<component>.ssv` (libcosim applies component bindings and
+    ignores the system's)."""
+    return [
+        ParameterSet(
+            name=f"{name}.{comp}",
+            file=f"{name}_{comp}.ssv",
+            parameters=[
+                Parameter(p.name.partition(".")[2], p.value, p.unit)
+                for p in values
+                if p.name.partition(".")[0] == comp
+            ],
+            component=comp,
+            description=f"{description}: {comp}",
+        )
+        for comp in components
+    ]
 
 
 @dataclass
