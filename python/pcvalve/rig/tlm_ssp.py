@@ -2,18 +2,19 @@
 written with the generic writer ``pcvalve.ssp.writer``.
 
 Nine components: the three hoses (``HydraulicLine``), the Q-type pump, node, bypass needle
-valve and PC valve, and ``schedule`` (``TableSource``), the paper's 57 s bypass sweep as the
-direct rig's file has it (``pcvalve.ssp.rig.schedule_table``), and ``motor`` (below). Every hose end is joined to a
-Q-type port by three connections and a fourth for the port's pressure: the line gives ``c``,
-``Zc``; the port gives back the flow ``<port>.q`` and its pressure (``p`` of pump and node,
-``p_u`` of the valves), from which the line makes the wave the port sent. The outlets of the two
-valves keep their start values ``outlet.c`` = atmosphere, ``outlet.Zc`` = 0 (the tank) and are
-no connectors: fmpy's runner sets every declared input connector each step, 0 until a
+valve and PC valve, ``schedule`` (``TableSource``: the paper's 57 s bypass sweep as the direct
+rig's file has it, ``pcvalve.ssp.rig.schedule_table``) and ``motor`` (``TableSource``: the
+pump's speed). Every hose end is joined to a Q-type port by four connections: the line gives
+``c``, ``Zc``; the port gives back the flow ``<port>.q`` and its pressure (``p`` of pump and
+node, ``p_u`` of the valves), from which the line makes the wave the port sent. The outlets of
+the two valves keep their start values ``outlet.c`` = atmosphere, ``outlet.Zc`` = 0 (the tank)
+and are no connectors: fmpy's runner sets every declared input connector each step, 0 until a
 connection fed it.
 
 The system starts at rest: every pressure the tank's, no flow, the bypass fully open, the pump
-standing; ``motor`` (``TableSource``) runs the pump up to its rated speed in ``RUN_UP_S`` (``docs/RIG.md``, "The rig with lines as an SSP file", says why). The
-OpenModelica annotation asks for a fixed step of 1 ms.
+standing; ``motor`` runs the pump up to its rated speed in ``RUN_UP_S`` (``docs/RIG.md``, "The
+rig with lines as an SSP file", says why). The OpenModelica annotation asks for a fixed step of
+1 ms.
 
     .venv/bin/python -m pcvalve.rig.tlm_ssp [--out PATH]
 """
