@@ -156,6 +156,108 @@ def sweeps(plan: Sweep = Sweep()) -> dict:
     return out
 
 
+#: The SSP engines' window: the pump's run-up from rest and the fully open rig after it, s.
+T_SSP = 0.3
+#: The short window of the 1 us run that checks the 10 us reference, s.
+T_FINEST = 0.1
+
+
+def ssp_engines(quick: bool = False) -> dict:
+    """The TLM rig's SSP file (from rest, the sweep's schedule) in fmpy's SSP runner and in
+    libcosim at 1 ms, and the repository's masters on the same schedule, against the
+    repository's Jacobi at ``H_FINE``; the ``H_FINE`` run against one at 1 us on the first
+    ``T_FINEST``; without ``quick`` the whole 57 s sweep in libcosim and the repository's
+    Gauss-Seidel master at 1 ms (wall time and the characteristic)."""
+    from ..ssp import engines
+    from . import tlm_ssp
+    from .tlm import run_up
+
+    path = tlm_ssp.write()
+    opening = engines.schedule(engines.bound_parameter_set(path))
+
+    def master(scheme: str, h: float, t_end: float):
+        m = TlmMaster(RigSetup(), scheme, h, rest=True, pump_speed=run_up)
+        return m.run(t_end, opening)
+
+    fine = master("jacobi", H_FINE, T_SSP)
+    out: dict = {"t_window": T_SSP, "rows": {}}
+    runs = {
+        "fmpy SSP runner": lambda: engines.run_fmpy(path, T_SSP, 1e-3, signals=tlm_ssp.SIGNALS),
+        "libcosim SSP loader": lambda: engines.run_libcosim(
+            path, T_SSP, 1e-3, signals=tlm_ssp.SIGNALS
+        ),
+        "repository, jacobi": lambda: master("jacobi", 1e-3, T_SSP),
+        "repository, gauss-seidel": lambda: master("gauss-seidel", 1e-3, T_SSP),
+    }
+    for name, run in runs.items():
+        t0 = time.perf_counter()
+        r = run()
+        out["rows"][name] = {"wall_s": time.perf_counter() - t0, **asdict(accuracy(r, fine))}
+    finest = master("jacobi", 1e-6, T_FINEST)
+    ten = master("jacobi", H_FINE, T_FINEST)
+    out["fine_vs_1us"] = asdict(accuracy(ten, finest))
+    out["finest_wall_s"] = finest.wall_s
+    if not quick:
+        plan = Sweep()
+        sweep = {}
+        t0 = time.perf_counter()
+        lc = engines.run_libcosim(path, plan.duration, 1e-3, signals=tlm_ssp.SIGNALS)
+        sweep["libcosim SSP loader"] = (time.perf_counter() - t0, lc)
+        t0 = time.perf_counter()
+        gs = master("gauss-seidel", 1e-3, plan.duration)
+        sweep["repository, gauss-seidel"] = (time.perf_counter() - t0, gs)
+        out["sweep"] = {
+            name: {
+                "wall_s": wall,
+                "p_peak_gauge_MPa": float((np.max(r["p"]) - P_ATM_PA) / PA_PER_MPA),
+            }
+            for name, (wall, r) in sweep.items()
+        }
+        d = accuracy(lc, gs)
+        out["sweep_libcosim_vs_gauss_seidel"] = asdict(d)
+    return out
+
+
+def _ssp_lines(e: dict) -> list[str]:
+    lines = [
+        "",
+        "## The SSP file in other engines",
+        "",
+        f"`PCFlowControlValveRig_TLM.ssp` from rest (the pump runs up in 0.2 s) on the sweep's "
+        f"schedule, the first {e['t_window']:g} s at 1 ms, against the repository's Jacobi at "
+        f"{_fmt_h(H_FINE)} from the same start.",
+        "",
+        "| engine | wall (s) | node p RMS (kPa) | node p max (kPa) | gauge RMS (kPa) | "
+        "flowmeter RMS (L/min) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, r in e["rows"].items():
+        lines.append(
+            f"| {name} | {r['wall_s']:.2f} | {r['p_rms'] / 1e3:.1f} | {r['p_max'] / 1e3:.1f} | "
+            f"{r['p_mean_rms'] / 1e3:.2f} | {r['q_mean_rms'] / M3S_PER_LPM:.4f} |"
+        )
+    f = e["fine_vs_1us"]
+    lines += [
+        "",
+        f"The {_fmt_h(H_FINE)} reference against a 1 us run on the first {T_FINEST:g} s "
+        f"({e['finest_wall_s']:.0f} s wall): node pressure RMS {f['p_rms'] / 1e3:.2f} kPa, max "
+        f"{f['p_max'] / 1e3:.2f} kPa, gauge {f['p_mean_rms'] / 1e3:.3f} kPa, flowmeter "
+        f"{f['q_mean_rms'] / M3S_PER_LPM:.5f} L/min.",
+    ]
+    if "sweep" in e:
+        lines += ["", "| the 57 s sweep at 1 ms | wall (s) | peak p (MPa gauge) |", "|---|---|---|"]
+        for name, r in e["sweep"].items():
+            lines.append(f"| {name} | {r['wall_s']:.1f} | {r['p_peak_gauge_MPa']:.2f} |")
+        d = e["sweep_libcosim_vs_gauss_seidel"]
+        lines += [
+            "",
+            f"libcosim against the repository's Gauss-Seidel over the sweep: gauge RMS "
+            f"{d['p_mean_rms'] / 1e3:.2f} kPa, flowmeter {d['q_mean_rms'] / M3S_PER_LPM:.4f} "
+            "L/min.",
+        ]
+    return lines
+
+
 def _fmt_h(h: float) -> str:
     return f"{h * 1e3:.3g} ms" if h >= 1e-3 else f"{h * 1e6:.3g} us"
 
@@ -239,6 +341,8 @@ def write(out: Path, quick: bool = False) -> dict:
                 f"The rising characteristics (1 MPa bins, 2 to 12 MPa) differ by at most {d:.3f} "
                 "L/min between the two rigs.",
             ]
+    summary["ssp_engines"] = ssp_engines(quick)
+    lines += _ssp_lines(summary["ssp_engines"])
     summary["wall_s"] = time.perf_counter() - t0
     (out / "tlm.md").write_text("\n".join(lines) + "\n")
     (out / "tlm.json").write_text(json.dumps(summary, indent=2, default=str))
