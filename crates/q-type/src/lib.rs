@@ -26,6 +26,7 @@
 #[cfg(feature = "description")]
 pub mod description;
 
+use std::borrow::Cow;
 use std::cell::Cell;
 use std::fmt::Debug;
 use std::marker::PhantomData;
@@ -238,6 +239,23 @@ impl<S: QSpec<N>, const N: usize> QType<S, N> {
         out
     }
 
+    /// The model evaluated at the model inputs `ui` and its states: `inner` with `y`, or with
+    /// `init` a copy initialized at `ui` with its initial states.
+    fn model_at<'a>(
+        inner: &'a S::Inner,
+        t: f64,
+        ui: &[f64],
+        y: &[f64; N],
+        init: bool,
+    ) -> Result<(Cow<'a, S::Inner>, [f64; N]), String> {
+        if !init {
+            return Ok((Cow::Borrowed(inner), *y));
+        }
+        let mut model = inner.clone();
+        let y0 = model.initialize(t, ui).map_err(|e| e.to_string())?;
+        Ok((Cow::Owned(model), y0))
+    }
+
     /// Solves every port at `(t, u, y, quad)` of the variant with the model `inner` (`init`:
     /// the states are the model's initial ones for the trial inputs, so each trial initializes
     /// a copy).
@@ -257,14 +275,7 @@ impl<S: QSpec<N>, const N: usize> QType<S, N> {
         // Pressure ports: Newton on r(p) = p - c - Zc sign q(p).
         let flows_at = |x: &[f64; MAX_PORTS]| -> Option<([f64; MAX_PORTS], [f64; N])> {
             let ui = Self::inner_inputs(u, x);
-            let mut model;
-            let (m, yy) = if init {
-                model = inner.clone();
-                let y0 = model.initialize(t, &ui[..n_u]).ok()?;
-                (&model, y0)
-            } else {
-                (inner, *y)
-            };
+            let (m, yy) = Self::model_at(inner, t, &ui[..n_u], y, init).ok()?;
             let at = At {
                 t,
                 u: &ui[..n_u],
@@ -272,7 +283,7 @@ impl<S: QSpec<N>, const N: usize> QType<S, N> {
                 quad,
             };
             let mut q = [0.0; MAX_PORTS];
-            S::port_flows(m, &at, &mut q);
+            S::port_flows(&m, &at, &mut q);
             q[..n].iter().all(|v| v.is_finite()).then_some((q, yy))
         };
         let mut x = [0.0; MAX_PORTS];
@@ -387,17 +398,8 @@ impl<S: QSpec<N>, const N: usize> QType<S, N> {
         }
         if is_p[..n].iter().any(|&b| !b) {
             let ui = Self::inner_inputs(u, &x);
-            let initialized;
-            let (m, yy) = if init {
-                let mut model = inner.clone();
-                let y0 = model
-                    .initialize(t, &ui[..n_u])
-                    .map_err(|e| fail(&format!("the model does not initialize: {e}")))?;
-                initialized = model;
-                (&initialized, y0)
-            } else {
-                (inner, *y)
-            };
+            let (m, yy) = Self::model_at(inner, t, &ui[..n_u], y, init)
+                .map_err(|e| fail(&format!("the model does not initialize: {e}")))?;
             let at = At {
                 t,
                 u: &ui[..n_u],
@@ -405,7 +407,7 @@ impl<S: QSpec<N>, const N: usize> QType<S, N> {
                 quad,
             };
             let mut pf = [0.0; MAX_PORTS];
-            S::port_pressures(m, &at, &mut pf);
+            S::port_pressures(&m, &at, &mut pf);
             for (j, pt) in S::PORTS.iter().enumerate() {
                 if !is_p[j] {
                     if zc[j].is_nan() || zc[j] < 0.0 {

@@ -27,7 +27,7 @@ from scipy.integrate import solve_ivp
 from ..fmi import set_value, unpacked
 from ..paths import fmu_path, require_fmu
 from ..units import P_ATM_PA
-from .system import BYPASS, NODE, PUMP, VALVE, Opening, RigSetup, SteadyState
+from .system import BYPASS, NODE, PUMP, VALVE, Instances, Opening, RigSetup, SteadyState
 
 
 class MeInstance:
@@ -96,7 +96,7 @@ class Result:
         return self.data[name]
 
 
-class MonolithicRig:
+class MonolithicRig(Instances):
     """The four instances of the rig (connections as in ``rig.system``) as Model Exchange,
     initialized at the steady state of the schedule's opening at t = 0."""
 
@@ -301,12 +301,6 @@ class MonolithicRig:
             dt *= 2.0
         raise RuntimeError(f"the event at t = {t_e} s does not change the indicators' sign")
 
-    def free(self) -> None:
-        for part in self.parts:
-            part.free()
-
-    def __enter__(self) -> MonolithicRig:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.free()
+    @property
+    def slaves(self) -> tuple:
+        return tuple(self.parts)

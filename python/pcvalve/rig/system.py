@@ -53,7 +53,24 @@ class RigSetup:
         return values
 
 
-class Rig:
+class Instances:
+    """A set of FMU instances (``slaves``, each with ``free()``) freed together, also as a
+    context manager: the rigs of every master share it."""
+
+    slaves: tuple = ()
+
+    def free(self) -> None:
+        for s in self.slaves:
+            s.free()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.free()
+
+
+class Rig(Instances):
     """The four instances, initialized at the steady state of a given bypass opening."""
 
     def __init__(self, setup: RigSetup, opening: float, tag: str = "rig"):
@@ -83,16 +100,6 @@ class Rig:
         self.node.set({"q_in": q_pump, "q_out1": q_u, "q_out2": q_bp})
         for s in self.slaves:
             s.exit_initialization()
-
-    def free(self) -> None:
-        for s in self.slaves:
-            s.free()
-
-    def __enter__(self) -> Rig:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.free()
 
 
 class SteadyState:

@@ -33,7 +33,7 @@ from fmpy.fmi1 import FMICallException
 from ..fmi import Instance
 from ..units import P_ATM_PA
 from .master import CouplingFailure, Trace
-from .system import Opening, Operator, RigSetup, SteadyState
+from .system import Instances, Opening, Operator, RigSetup, SteadyState
 
 SCHEMES = ("jacobi", "gauss-seidel")
 
@@ -108,7 +108,7 @@ def run_up(t: float) -> float:
     return N_RATED * min(max(t / RUN_UP_S, 0.0), 1.0)
 
 
-class TlmRig:
+class TlmRig(Instances):
     """The seven instances at the steady state of a bypass opening, or with ``rest`` at rest:
     everything at the tank's pressure, no flow, the pump standing (``n`` = 0; the master's
     ``pump_speed`` runs it up), as the SSP file ``rig.tlm_ssp`` starts."""
@@ -198,16 +198,6 @@ class TlmRig:
         for s in self.components:
             s.exit_initialization()
         self.slaves = (*self.lines, *self.components)
-
-    def free(self) -> None:
-        for s in self.slaves:
-            s.free()
-
-    def __enter__(self) -> TlmRig:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.free()
 
 
 class TlmMaster:
