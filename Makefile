@@ -110,10 +110,8 @@ demo: fmu
 	    rm -rf "$(REPORT)/study/$$name"; \
 	    $(PY) -m pcvalve.study studies/$$name.toml --out "$(REPORT)/study/$$name" $${n:+--samples $$n} --no-progress; \
 	done
-	@echo "==> demo: the rig with lines (TLM) against the direct rig: $(PY) -m pcvalve.rig.tlm_report --out $(REPORT)/rig"
+	@echo "==> demo: the rig with lines (TLM) against the direct rig, and its SSP file ($(TARGET_DIR)/ssp) in fmpy and libcosim: $(PY) -m pcvalve.rig.tlm_report --out $(REPORT)/rig"
 	$(PY) -m pcvalve.rig.tlm_report --out "$(REPORT)/rig"
-	@echo "==> demo: the rig with lines as an SSP file: $(PY) -m pcvalve.rig.tlm_ssp"
-	$(PY) -m pcvalve.rig.tlm_ssp
 	@echo "==> demo: done; results in $(REPORT)/"
 
 # The benchmark prints its figures; they are kept in $(BENCH_OUT), not in the docs.

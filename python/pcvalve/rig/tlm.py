@@ -32,6 +32,7 @@ from fmpy.fmi1 import FMICallException
 
 from ..fmi import Instance
 from ..units import P_ATM_PA
+from .master import COLUMNS as MASTER_COLUMNS
 from .master import CouplingFailure, Trace
 from .system import Instances, Opening, Operator, RigSetup, SteadyState
 
@@ -45,16 +46,10 @@ PUMP_Q, NODE_Q, BYPASS_Q, VALVE_Q = (
     "PCFlowControlValveQ",
 )
 
-#: Recorded signals, one row per recorded communication point.
+#: Recorded signals, one row per recorded communication point: the first eight as the direct
+#: rig's (``rig.master.COLUMNS``: t, p, opening, q_pump, q_u, q_d, q_bp, x), then
 COLUMNS = (
-    "t",  # time, s
-    "p",  # node pressure, Pa
-    "opening",  # bypass opening, 1
-    "q_pump",  # pump delivery, m3/s
-    "q_u",  # PC valve inlet flow, m3/s
-    "q_d",  # PC valve outlet flow, m3/s
-    "q_bp",  # bypass flow, m3/s
-    "x",  # PC valve spool displacement, m
+    *MASTER_COLUMNS[:8],
     "p_pump",  # pump delivery pressure, Pa
     "p_u",  # PC valve inlet pressure, Pa
     "vol_pump",  # pump delivered volume, m3

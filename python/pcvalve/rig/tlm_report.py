@@ -158,6 +158,8 @@ def sweeps(plan: Sweep = Sweep()) -> dict:
 
 #: The SSP engines' window: the pump's run-up from rest and the fully open rig after it, s.
 T_SSP = 0.3
+#: The steps the SSP engines run (the shortest hose's delay is 1.41 ms).
+SSP_STEPS = (1e-3, 1.4e-3, 1.5e-3)
 #: The short window of the 1 us run that checks the 10 us reference, s.
 T_FINEST = 0.1
 
@@ -181,18 +183,26 @@ def ssp_engines(quick: bool = False) -> dict:
 
     fine = master("jacobi", H_FINE, T_SSP)
     out: dict = {"t_window": T_SSP, "rows": {}}
-    runs = {
-        "fmpy SSP runner": lambda: engines.run_fmpy(path, T_SSP, 1e-3, signals=tlm_ssp.SIGNALS),
-        "libcosim SSP loader": lambda: engines.run_libcosim(
-            path, T_SSP, 1e-3, signals=tlm_ssp.SIGNALS
-        ),
-        "repository, jacobi": lambda: master("jacobi", 1e-3, T_SSP),
-        "repository, gauss-seidel": lambda: master("gauss-seidel", 1e-3, T_SSP),
-    }
-    for name, run in runs.items():
+    runs = {}
+    for h in SSP_STEPS:
+        for name, run in (
+            ("fmpy SSP runner", engines.run_fmpy),
+            ("libcosim", engines.run_libcosim),
+        ):
+            runs[(name, h)] = lambda run=run, h=h: run(path, T_SSP, h, signals=tlm_ssp.SIGNALS)
+    for scheme in TLM_SCHEMES:
+        runs[(f"repository, {scheme}", 1e-3)] = lambda s=scheme: master(s, 1e-3, T_SSP)
+    for (name, h), run in runs.items():
         t0 = time.perf_counter()
-        r = run()
-        out["rows"][name] = {"wall_s": time.perf_counter() - t0, **asdict(accuracy(r, fine))}
+        try:
+            r = run()
+        except Exception as e:  # noqa: BLE001 - the engine's refusal is the result
+            out["rows"][f"{name}|{h}"] = {"failure": str(e)[:120]}
+            continue
+        out["rows"][f"{name}|{h}"] = {
+            "wall_s": time.perf_counter() - t0,
+            **asdict(accuracy(r, fine)),
+        }
     finest = master("jacobi", 1e-6, T_FINEST)
     ten = master("jacobi", H_FINE, T_FINEST)
     out["fine_vs_1us"] = asdict(accuracy(ten, finest))
@@ -227,14 +237,19 @@ def _ssp_lines(e: dict) -> list[str]:
         f"schedule, the first {e['t_window']:g} s at 1 ms, against the repository's Jacobi at "
         f"{_fmt_h(H_FINE)} from the same start.",
         "",
-        "| engine | wall (s) | node p RMS (kPa) | node p max (kPa) | gauge RMS (kPa) | "
+        "| engine | step | wall (s) | node p RMS (kPa) | node p max (kPa) | gauge RMS (kPa) | "
         "flowmeter RMS (L/min) |",
-        "|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|",
     ]
-    for name, r in e["rows"].items():
+    for key, r in e["rows"].items():
+        name, h = key.split("|")
+        if "failure" in r:
+            lines.append(f"| {name} | {_fmt_h(float(h))} | no: {r['failure']} | | | | |")
+            continue
         lines.append(
-            f"| {name} | {r['wall_s']:.2f} | {r['p_rms'] / 1e3:.1f} | {r['p_max'] / 1e3:.1f} | "
-            f"{r['p_mean_rms'] / 1e3:.2f} | {r['q_mean_rms'] / M3S_PER_LPM:.4f} |"
+            f"| {name} | {_fmt_h(float(h))} | {r['wall_s']:.2f} | {r['p_rms'] / 1e3:.1f} | "
+            f"{r['p_max'] / 1e3:.1f} | {r['p_mean_rms'] / 1e3:.2f} | "
+            f"{r['q_mean_rms'] / M3S_PER_LPM:.4f} |"
         )
     f = e["fine_vs_1us"]
     lines += [

@@ -32,7 +32,6 @@ import numpy as np
 from libcosimpy.CosimAlgorithm import CosimAlgorithm, EccoParams
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
 from ..paths import fmu_path
@@ -41,7 +40,7 @@ from ..rig.master import Master
 from ..rig.study import H_REF, Scenario
 from ..rig.system import Sweep
 from . import rig
-from .engines import NS, SIGNALS
+from .engines import NS, SIGNALS, Recorder, set_initial_values
 
 #: ECCO's settings: the first step, bounds, and the tolerances on the power residual. The
 #: first step and the lower bound below the explicit coupling's limit (59 us fully open).
@@ -103,14 +102,7 @@ def run(values: dict, t_end: float, h: float | None = None, params: EccoParams =
         if index[name] < 0:
             raise RuntimeError(f"libcosim refused {ident}")
         refs[name] = {v.name.decode(): v.reference for v in execution.slave_variables(index[name])}
-    for full, value in values.items():
-        comp, _, var = full.partition(".")
-        if isinstance(value, int) and not isinstance(value, bool):
-            ok = execution.integer_initial_value(index[comp], refs[comp][var], value)
-        else:
-            ok = execution.real_initial_value(index[comp], refs[comp][var], float(value))
-        if not ok:
-            raise RuntimeError(f"libcosim refused the initial value {full} = {value}")
+    set_initial_values(execution, index, refs, values)
     for c in rig.connections():
         a, b = (c.start_element, c.start_connector), (c.end_element, c.end_connector)
         status = execution.connect_real_variables(
@@ -125,13 +117,7 @@ def run(values: dict, t_end: float, h: float | None = None, params: EccoParams =
             )
             if status != 0:
                 raise RuntimeError(f"libcosim: cannot add the power bond {e}-{f}")
-    observer = CosimObserver.create_last_value()
-    if not execution.add_observer(observer=observer):
-        raise RuntimeError("libcosim: cannot add the observer")
-    by_comp: dict[str, list[tuple[str, int]]] = {}
-    for name, (comp, con) in SIGNALS.items():
-        by_comp.setdefault(comp, []).append((name, refs[comp][con]))
-    rows: dict[str, list[float]] = {name: [] for name in SIGNALS}
+    recorder = Recorder(execution, index, refs, SIGNALS)
     times: list[float] = []
     end_ns = round(t_end * NS)
     wall = time.perf_counter()
@@ -141,12 +127,9 @@ def run(values: dict, t_end: float, h: float | None = None, params: EccoParams =
             raise RuntimeError(f"libcosim failed at t = {now / NS} s: {execution.status()}")
         now = execution.status().current_time
         times.append(now / NS)
-        for comp, pairs in by_comp.items():
-            got = observer.last_real_values(index[comp], [r for _, r in pairs])
-            for (name, _), v in zip(pairs, got, strict=True):
-                rows[name].append(v)
+        recorder.record()
     wall = time.perf_counter() - wall
-    out = {name: np.array(v) for name, v in rows.items()}
+    out = recorder.arrays()
     out["t"] = np.array(times)
     out["steps"] = np.array(len(times))
     out["wall_s"] = np.array(wall)

@@ -88,16 +88,10 @@ def _fmpy_set(values: dict) -> ParameterSet:
     return ps
 
 
-def run_fmpy(
-    ssp: Path,
-    t_end: float,
-    h: float,
-    config_file: str | None = None,
-    signals: dict[str, tuple[str, str]] = SIGNALS,
-) -> dict:
+def run_fmpy(ssp: Path, t_end: float, h: float, config_file=None, signals=SIGNALS) -> dict:
     """fmpy's SSP runner from 0 to `t_end` at step `h` with the SSD's bound values, or with
-    the configuration `resources/<config_file>` instead; `signals` (name -> component,
-    connector) at `h, 2h, ...`."""
+    the configuration `resources/<config_file>` instead; `signals` (as `SIGNALS`: name ->
+    component, connector) at `h, 2h, ...`."""
     values = read_parameter_set(ssp, config_file) if config_file else bound_parameter_set(ssp)
     wall = time.perf_counter()
     r = simulate_ssp(str(ssp), stop_time=t_end, step_size=h, parameter_set=_fmpy_set(values))
@@ -109,13 +103,7 @@ def run_fmpy(
     return data
 
 
-def run_libcosim(
-    ssp: Path,
-    t_end: float,
-    h: float,
-    config_file: str | None = None,
-    signals: dict[str, tuple[str, str]] = SIGNALS,
-) -> dict:
+def run_libcosim(ssp: Path, t_end: float, h: float, config_file=None, signals=SIGNALS) -> dict:
     """libcosim's SSP loader on the archive, fixed step `h` to `t_end`, with the SSD's bound
     values, or with the configuration `resources/<config_file>` set as initial values on top;
     `signals` (name -> component, variable) after every step."""
@@ -125,42 +113,64 @@ def run_libcosim(
         raise ValueError(f"h = {h} s is not a whole number of nanoseconds")
     execution = CosimExecution.from_ssp_file(str(ssp), step_size=step_ns)
     index = {s.name.decode(): s.index for s in execution.slave_infos()}
-    variables = {
-        name: {v.name.decode(): v for v in execution.slave_variables(i)}
+    refs = {
+        name: {v.name.decode(): v.reference for v in execution.slave_variables(i)}
         for name, i in index.items()
     }
     if config_file:
-        for full, value in read_parameter_set(ssp, config_file).items():
-            comp, _, var = full.partition(".")
-            ref = variables[comp][var].reference
-            if isinstance(value, bool):
-                ok = execution.boolean_initial_value(index[comp], ref, value)
-            elif isinstance(value, int):
-                ok = execution.integer_initial_value(index[comp], ref, value)
-            else:
-                ok = execution.real_initial_value(index[comp], ref, float(value))
-            if not ok:
-                raise RuntimeError(f"libcosim refused the initial value {full} = {value}")
-    observer = CosimObserver.create_last_value()
-    if not execution.add_observer(observer=observer):
-        raise RuntimeError("libcosim: cannot add the observer")
-    by_comp: dict[str, list[tuple[str, int]]] = {}
-    for name, (comp, con) in signals.items():
-        by_comp.setdefault(comp, []).append((name, variables[comp][con].reference))
+        set_initial_values(execution, index, refs, read_parameter_set(ssp, config_file))
+    recorder = Recorder(execution, index, refs, signals)
     n = int(round(t_end / h))
-    rows = {name: np.empty(n) for name in signals}
     wall = time.perf_counter()
     for k in range(n):
         if not execution.step():
             raise RuntimeError(f"libcosim step {k} (t = {k * h} s) failed: {execution.status()}")
-        for comp, refs in by_comp.items():
-            values = observer.last_real_values(index[comp], [r for _, r in refs])
-            for (name, _), v in zip(refs, values, strict=True):
-                rows[name][k] = v
+        recorder.record()
     wall = time.perf_counter() - wall
+    rows = recorder.arrays()
     rows["t"] = (np.arange(n) + 1) * h
     rows["wall_s"] = np.array(wall)
     return rows
+
+
+def set_initial_values(execution: CosimExecution, index: dict, refs: dict, values: dict) -> None:
+    """Sets `values` (by `component.variable`) as libcosim initial values; `index` the slaves'
+    indices and `refs` their value references by name, each by component name."""
+    for full, value in values.items():
+        comp, _, var = full.partition(".")
+        ref = refs[comp][var]
+        if isinstance(value, bool):
+            ok = execution.boolean_initial_value(index[comp], ref, value)
+        elif isinstance(value, int):
+            ok = execution.integer_initial_value(index[comp], ref, value)
+        else:
+            ok = execution.real_initial_value(index[comp], ref, float(value))
+        if not ok:
+            raise RuntimeError(f"libcosim refused the initial value {full} = {value}")
+
+
+class Recorder:
+    """The Real `signals` (name -> component, variable) of a libcosim execution through a
+    last-value observer: `record()` after each step appends the current values."""
+
+    def __init__(self, execution: CosimExecution, index: dict, refs: dict, signals: dict):
+        self.observer = CosimObserver.create_last_value()
+        if not execution.add_observer(observer=self.observer):
+            raise RuntimeError("libcosim: cannot add the observer")
+        self.index = index
+        self.by_comp: dict[str, list[tuple[str, int]]] = {}
+        for name, (comp, var) in signals.items():
+            self.by_comp.setdefault(comp, []).append((name, refs[comp][var]))
+        self.rows: dict[str, list[float]] = {name: [] for name in signals}
+
+    def record(self) -> None:
+        for comp, pairs in self.by_comp.items():
+            got = self.observer.last_real_values(self.index[comp], [r for _, r in pairs])
+            for (name, _), v in zip(pairs, got, strict=True):
+                self.rows[name].append(v)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {name: np.array(v) for name, v in self.rows.items()}
 
 
 def schedule(values: dict) -> Opening:
