@@ -1,7 +1,9 @@
 """The rig split at its hoses (``rig.tlm``): the line FMU alone through fmpy (a flow step's wave
 arrives after the delay and doubles at the closed end; a step longer than the delay is
-discarded and a zero length refused, each with a message naming the parameter), and the rig
-with lines at 1 ms with both masters against its own fine-step run and against each other.
+discarded and a zero length refused, each with a message naming the parameter), the rig
+with lines at 1 ms with both masters against its own fine-step run and against each other, and
+its SSP file (``rig.tlm_ssp``, from rest) at 1 ms in fmpy's SSP runner and in libcosim against
+the repository's fine-step run from the same start.
 
 Tolerances (``docs/RIG.md``, "The rig with lines"). A master that exchanges the waves every
 ``h`` delays what the components see: Gauss-Seidel gives them the waves of the step's end, held
@@ -11,7 +13,9 @@ the flows of the step's start, and the node's answer travels back the same way (
 run: the revolution means of the node pressure and of the valve's outflow (what the rig's gauge
 and flowmeter read) within ``lag max |d/dt|``; the instantaneous node pressure, pump ripple
 included, within 10 % of the scenario's pressure rise (0.55 MPa), since a 1 ms step holds each
-wave over a seventh of the ripple's period.
+wave over a seventh of the ripple's period. The SSP engines read a component's outputs before
+they set its new inputs, one step more of lag (``LAG_ENGINE_STEPS``); from rest their
+instantaneous pressure is off by the ripple's own size and is not compared.
 """
 
 from __future__ import annotations
