@@ -45,8 +45,7 @@
 //! `p_port`: `w1 = p1_port + (Zc - R/2) q1` (the lossless line's end pressure
 //! `p1_port - (R/2) q1` plus `Zc q1`), likewise `w2`. A component that solved its port with
 //! the wave `c1` the line gave at `t_k` reports `p1_port = c1 + Zc1 q1`, and then
-//! `w1 = c1 + 2 Zc q1`.
-//! Masters that read a component's outputs right after its step, before they set its new
+//! `w1 = c1 + 2 Zc q1`. Masters that read a component's outputs right after its step, before they set its new
 //! inputs (fmpy's SSP runner, libcosim's fixed-step algorithm), hand the line flows that the
 //! component computed with the wave of the previous point; the wave it sent is still
 //! `p_port + (Zc - R/2) q`, whereas `c1(t_k) + 2 Zc q1` would add the change of the arriving
@@ -56,10 +55,10 @@
 //! Its outputs at any `t` are `c1(t) = w2(t - T)` and `c2(t) = w1(t - T)`, linear between the
 //! stored samples. A step `h <= T` never needs a wave the line has not stored yet, so the
 //! outputs never depend on the inputs of the same instant (no direct feedthrough of `c`,
-//! `Zc`): any master, Jacobi or Gauss-Seidel, gets the same values. A step `h > T` would need a wave from inside the step and is refused. When `T`
-//! is a whole multiple of the step, the samples are met exactly and the line is the exact
-//! method of characteristics for held flows; otherwise the interpolation damps the highest
-//! frequencies slightly.
+//! `Zc`): any master, Jacobi or Gauss-Seidel, gets the same values. A step `h > T` would need
+//! a wave from inside the step and is refused. When `T` is a whole multiple of the step, the
+//! samples are met exactly and the line is the exact method of characteristics for held flows;
+//! otherwise the interpolation damps the highest frequencies slightly.
 //!
 //! Before the first step the line is in the steady state of `init.q` with `p1 = init.p`:
 //! `w1 = init.p + (Zc - R/2) init.q`, `w2 = init.p - (Zc + R/2) init.q` at every time before
