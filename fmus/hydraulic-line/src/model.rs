@@ -39,18 +39,17 @@
 //!
 //! # Sampling
 //!
-//! The line is a discrete-time element at the communication points. At the start of each step
-//! (at `t_k`, with the inputs the master set) it stores the two outgoing waves from what the
-//! components at its ends report, their flow `q` into the line and their port pressure
-//! `p_port`: `w1 = p1_port + (Zc - R/2) q1` (the lossless line's end pressure
-//! `p1_port - (R/2) q1` plus `Zc q1`), likewise `w2`. A component that solved its port with
-//! the wave `c1` the line gave at `t_k` reports `p1_port = c1 + Zc1 q1`, and then
-//! `w1 = c1 + 2 Zc q1`. Masters that read a component's outputs right after its step, before they set its new
-//! inputs (fmpy's SSP runner, libcosim's fixed-step algorithm), hand the line flows that the
-//! component computed with the wave of the previous point; the wave it sent is still
-//! `p_port + (Zc - R/2) q`, whereas `c1(t_k) + 2 Zc q1` would add the change of the arriving
-//! wave over one step to the outgoing one, a reflection that grows (measured in libcosim at
-//! 1 ms: the valve's inlet below zero absolute after 60 steps).
+//! The line is a discrete-time element at the communication points. At the start of each step (at
+//! `t_k`, with the inputs the master set) it stores the two outgoing waves from what the components
+//! at its ends report, their flow `q` into the line and their port pressure `p_port`: `w1 = p1_port
+//! + (Zc - R/2) q1` (the lossless line's end pressure `p1_port - (R/2) q1` plus `Zc q1`), likewise
+//! `w2`. A component that solved its port with the wave `c1` the line gave at `t_k` reports
+//! `p1_port = c1 + Zc1 q1`, and then `w1 = c1 + 2 Zc q1`. Masters that read a component's outputs
+//! right after its step, before they set its new inputs (fmpy's SSP runner, libcosim's fixed-step
+//! algorithm), hand the line flows that the component computed with the wave of the previous point;
+//! the wave it sent is still `p_port + (Zc - R/2) q`, whereas `c1(t_k) + 2 Zc q1` would add the
+//! change of the arriving wave over one step to the outgoing one, a reflection that grows (measured
+//! in libcosim at 1 ms: the valve's inlet below zero absolute after 60 steps).
 //!
 //! Its outputs at any `t` are `c1(t) = w2(t - T)` and `c2(t) = w1(t - T)`, linear between the
 //! stored samples. A step `h <= T` never needs a wave the line has not stored yet, so the
