@@ -41,9 +41,9 @@
 //!
 //! The line is a discrete-time element at the communication points. At the start of each step (at
 //! `t_k`, with the inputs the master set) it stores the two outgoing waves from what the components
-//! at its ends report, their flow `q` into the line and their port pressure `p_port`: `w1 = p1_port
-//! + (Zc - R/2) q1` (the lossless line's end pressure `p1_port - (R/2) q1` plus `Zc q1`), likewise
-//! `w2`. A component that solved its port with the wave `c1` the line gave at `t_k` reports
+//! at its ends report, their flow `q` into the line and their port pressure `p_port`:
+//! `w1 = p1_port + (Zc - R/2) q1` (the lossless line's end pressure `p1_port - (R/2) q1` plus
+//! `Zc q1`), likewise `w2`. A component that solved its port with the wave `c1` the line gave at `t_k` reports
 //! `p1_port = c1 + Zc1 q1`, and then `w1 = c1 + 2 Zc q1`. Masters that read a component's outputs
 //! right after its step, before they set its new inputs (fmpy's SSP runner, libcosim's fixed-step
 //! algorithm), hand the line flows that the component computed with the wave of the previous point;
