@@ -95,7 +95,9 @@ pub fn evaluate(
 
 /// The state derivatives and the quadrature integrands `[q_u, q_d, work_rate]` of
 /// [`evaluate`], bit for bit: the same code inlined, so that what the integrator does not need
-/// is not stored (the integrator calls this several times per step).
+/// is not stored (the integrator calls this several times per step). Inlined into its caller,
+/// so that the results go straight where the caller keeps them.
+#[inline(always)]
 pub fn rates(
     g: &Geometry,
     sw: &ModelSwitches,
