@@ -792,6 +792,8 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
                 .map_err(StepError::Refused)?;
         }
         let tol = TIME_EVENT_TOLERANCE * t_end.abs().max(h_s);
+        // Inputs that do not move hold their values: nothing to write back.
+        let moving = self.inputs_move();
         let mut t = t0;
         let mut held = u0;
         while t < t_end {
@@ -799,20 +801,23 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
                 Some(te) if te > t && te < t_end - tol => te,
                 _ => t_end,
             };
-            self.integrate(t0, &u0, t, t_next)?;
+            self.integrate(t0, &u0, t, t_next, !moving)?;
             t = t_next;
             if t < t_end {
                 self.t = t;
-                self.write_inputs(&mut held, &inputs_along(&u0, &self.rates, Self::N_U, t0, t));
+                if moving {
+                    let u = inputs_along(&u0, &self.rates, Self::N_U, t0, t);
+                    self.write_inputs(&mut held, &u);
+                }
                 self.settle(&held, &[false; MAX_EVENTS][..nz])
                     .map_err(|e| StepError::Failed(format!("time event at t = {t} s: {e}")))?;
             }
         }
         self.t = t_end;
-        self.write_inputs(
-            &mut held,
-            &inputs_along(&u0, &self.rates, Self::N_U, t0, t_end),
-        );
+        if moving {
+            let u = inputs_along(&u0, &self.rates, Self::N_U, t0, t_end);
+            self.write_inputs(&mut held, &u);
+        }
         self.model
             .check(&self.point(&held))
             .map_err(StepError::Failed)?;
@@ -823,15 +828,16 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         Ok(())
     }
 
-    /// Integrates from `t_a` to `t_b` with the inputs moving from `u0` at `t0`.
+    /// Integrates from `t_a` to `t_b` with the inputs moving from `u0` at `t0` (`still`: no
+    /// input moves).
     fn integrate(
         &mut self,
         t0: f64,
         u0: &[f64; MAX_INPUTS],
         t_a: f64,
         t_b: f64,
+        still: bool,
     ) -> Result<(), StepError> {
-        let still = !self.inputs_move();
         // Borrowed in place: moving the solver out and back would copy it twice.
         let Some(solver) = self.solver.as_mut() else {
             return Err(StepError::Failed("the model is not initialized".to_owned()));
