@@ -1,6 +1,50 @@
 //! Tiny word-level (de)serialiser for the warm-start state (`f64` as bits).
+//!
+//! A state lists its fields once, in one function over a [`Words`]: the
+//! writer and the reader both implement it, so the order cannot differ.
 
 use crate::types::SolverError;
+
+/// Moves fields to or from words: [`WordWriter`] reads the fields and
+/// appends them, [`WordReader`] overwrites them with the words read.
+pub(crate) trait Words {
+    fn f(&mut self, v: &mut f64) -> Result<(), SolverError>;
+    fn b(&mut self, v: &mut bool) -> Result<(), SolverError>;
+    fn fs(&mut self, v: &mut [f64]) -> Result<(), SolverError>;
+    /// The rows of a matrix, in order.
+    fn rows<const M: usize>(&mut self, rows: &mut [[f64; M]]) -> Result<(), SolverError> {
+        rows.iter_mut().try_for_each(|r| self.fs(r))
+    }
+}
+
+impl Words for WordWriter<'_> {
+    fn f(&mut self, v: &mut f64) -> Result<(), SolverError> {
+        WordWriter::f(self, *v);
+        Ok(())
+    }
+    fn b(&mut self, v: &mut bool) -> Result<(), SolverError> {
+        WordWriter::b(self, *v);
+        Ok(())
+    }
+    fn fs(&mut self, v: &mut [f64]) -> Result<(), SolverError> {
+        WordWriter::fs(self, v);
+        Ok(())
+    }
+}
+
+impl Words for WordReader<'_> {
+    fn f(&mut self, v: &mut f64) -> Result<(), SolverError> {
+        *v = WordReader::f(self)?;
+        Ok(())
+    }
+    fn b(&mut self, v: &mut bool) -> Result<(), SolverError> {
+        *v = WordReader::b(self)?;
+        Ok(())
+    }
+    fn fs(&mut self, v: &mut [f64]) -> Result<(), SolverError> {
+        WordReader::fs(self, v)
+    }
+}
 
 /// Appends values to a `Vec<u64>`.
 pub(crate) struct WordWriter<'a>(pub &'a mut Vec<u64>);

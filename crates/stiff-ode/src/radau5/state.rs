@@ -3,7 +3,7 @@
 
 use crate::system::{MAX_KEY, MAX_QUAD};
 use crate::types::SolverError;
-use crate::warm::{WordReader, WordWriter};
+use crate::warm::{WordReader, WordWriter, Words};
 
 /// First word of a saved state: "RADAU5", format 2.
 const MAGIC: u64 = 0x5241_4441_5535_0002;
@@ -126,52 +126,50 @@ impl<const N: usize> Warm<N> {
         self.first = true;
     }
 
+    /// Moves every field after the header to or from `io`, in the order of
+    /// the format ([`MAGIC`]).
+    fn words(&mut self, io: &mut impl Words) -> Result<(), SolverError> {
+        io.f(&mut self.h)?;
+        io.rows(&mut self.jac)?;
+        io.b(&mut self.jac_valid)?;
+        io.b(&mut self.need_jac)?;
+        io.f(&mut self.h_lu)?;
+        io.f(&mut self.h_acc)?;
+        io.f(&mut self.err_acc)?;
+        io.b(&mut self.have_hist)?;
+        io.f(&mut self.faccon)?;
+        io.f(&mut self.theta)?;
+        io.rows(&mut self.cont)?;
+        io.f(&mut self.cont_h)?;
+        io.f(&mut self.cont_t1)?;
+        io.fs(&mut self.cont_y1)?;
+        io.b(&mut self.cont_valid)?;
+        io.b(&mut self.first)?;
+        io.f(&mut self.cont_t0)?;
+        io.rows(&mut self.gjac)?;
+        io.b(&mut self.gjac_valid)?;
+        io.rows(&mut self.gq)?;
+        io.b(&mut self.gq0_valid)?;
+        io.b(&mut self.pend)?;
+        io.fs(&mut self.pend_q0)?;
+        io.fs(&mut self.pend_q1)?;
+        io.b(&mut self.ret_valid)?;
+        io.f(&mut self.ret_t)?;
+        io.fs(&mut self.ret_y)?;
+        io.fs(&mut self.ret_q)?;
+        io.fs(&mut self.key)?;
+        io.fs(&mut self.f_end)?;
+        io.fs(&mut self.g_end)?;
+        io.b(&mut self.f_end_valid)
+    }
+
     /// Appends the words of this state (format [`MAGIC`]).
     pub(super) fn write_words(&self, out: &mut Vec<u64>) {
-        let w = self;
         let mut o = WordWriter(out);
         o.u(MAGIC);
         o.u(N as u64);
-        o.f(w.h);
-        for r in &w.jac {
-            o.fs(r);
-        }
-        o.b(w.jac_valid);
-        o.b(w.need_jac);
-        o.f(w.h_lu);
-        o.f(w.h_acc);
-        o.f(w.err_acc);
-        o.b(w.have_hist);
-        o.f(w.faccon);
-        o.f(w.theta);
-        for r in &w.cont {
-            o.fs(r);
-        }
-        o.f(w.cont_h);
-        o.f(w.cont_t1);
-        o.fs(&w.cont_y1);
-        o.b(w.cont_valid);
-        o.b(w.first);
-        o.f(w.cont_t0);
-        for r in &w.gjac {
-            o.fs(r);
-        }
-        o.b(w.gjac_valid);
-        for r in &w.gq {
-            o.fs(r);
-        }
-        o.b(w.gq0_valid);
-        o.b(w.pend);
-        o.fs(&w.pend_q0);
-        o.fs(&w.pend_q1);
-        o.b(w.ret_valid);
-        o.f(w.ret_t);
-        o.fs(&w.ret_y);
-        o.fs(&w.ret_q);
-        o.fs(&w.key);
-        o.fs(&w.f_end);
-        o.fs(&w.g_end);
-        o.b(w.f_end_valid);
+        // (writing cannot fail)
+        let _ = { *self }.words(&mut o);
     }
 
     /// Reads a state written by [`write_words`](Self::write_words).
@@ -184,46 +182,7 @@ impl<const N: usize> Warm<N> {
             return Err(SolverError::BadWarmState("state dimension differs"));
         }
         let mut w = Warm::new();
-        w.h = r.f()?;
-        for row in w.jac.iter_mut() {
-            r.fs(row)?;
-        }
-        w.jac_valid = r.b()?;
-        w.need_jac = r.b()?;
-        w.h_lu = r.f()?;
-        w.h_acc = r.f()?;
-        w.err_acc = r.f()?;
-        w.have_hist = r.b()?;
-        w.faccon = r.f()?;
-        w.theta = r.f()?;
-        for row in w.cont.iter_mut() {
-            r.fs(row)?;
-        }
-        w.cont_h = r.f()?;
-        w.cont_t1 = r.f()?;
-        r.fs(&mut w.cont_y1)?;
-        w.cont_valid = r.b()?;
-        w.first = r.b()?;
-        w.cont_t0 = r.f()?;
-        for row in w.gjac.iter_mut() {
-            r.fs(row)?;
-        }
-        w.gjac_valid = r.b()?;
-        for row in w.gq.iter_mut() {
-            r.fs(row)?;
-        }
-        w.gq0_valid = r.b()?;
-        w.pend = r.b()?;
-        r.fs(&mut w.pend_q0)?;
-        r.fs(&mut w.pend_q1)?;
-        w.ret_valid = r.b()?;
-        w.ret_t = r.f()?;
-        r.fs(&mut w.ret_y)?;
-        r.fs(&mut w.ret_q)?;
-        r.fs(&mut w.key)?;
-        r.fs(&mut w.f_end)?;
-        r.fs(&mut w.g_end)?;
-        w.f_end_valid = r.b()?;
+        w.words(&mut r)?;
         r.finish()?;
         if w.pend && !(w.cont_valid && w.cont_h > 0.0) {
             return Err(SolverError::BadWarmState("pending step without polynomial"));
