@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 use stiff_ode::{
-    EventAction, Integrator, MAX_EVENTS, MAX_KEY, MAX_QUAD, OdeSystem, Radau5, Rk4, Settings,
+    Call, EventAction, Integrator, MAX_EVENTS, MAX_KEY, MAX_QUAD, OdeSystem, Radau5, Rk4, Settings,
     SolverError, Stats,
 };
 
@@ -141,15 +141,12 @@ impl<const N: usize> Solver<N> {
     fn integrate<S: OdeSystem<N>>(
         &mut self,
         sys: &mut S,
-        t0: f64,
-        y: &mut [f64; N],
-        quad: &mut [f64; MAX_QUAD],
-        t_end: f64,
+        call: Call<'_, N>,
     ) -> Result<(), SolverError> {
         match self {
-            Solver::Radau(r) => r.integrate(sys, t0, y, quad, t_end).map(|_| ()),
-            Solver::Rk4(r) => r.integrate(sys, t0, y, quad, t_end).map(|_| ()),
-            Solver::Quadrature => gauss_quadrature(sys, t0, y, quad, t_end),
+            Solver::Radau(r) => r.integrate_call(sys, call).map(|_| ()),
+            Solver::Rk4(r) => r.integrate_call(sys, call).map(|_| ()),
+            Solver::Quadrature => gauss_quadrature(sys, call),
         }
     }
 
@@ -221,11 +218,9 @@ const GAUSS_5: [(f64, f64); 5] = [
 /// are polynomials of degree 9 in time, far below the models' accuracy for ramped inputs.
 fn gauss_quadrature<S: OdeSystem<N>, const N: usize>(
     sys: &mut S,
-    t0: f64,
-    y: &mut [f64; N],
-    quad: &mut [f64; MAX_QUAD],
-    t_end: f64,
+    call: Call<'_, N>,
 ) -> Result<(), SolverError> {
+    let Call { t0, t_end, y, quad } = call;
     let nq = sys.n_quadratures();
     let h = t_end - t0;
     let mut sum = [0.0; MAX_QUAD];
@@ -851,7 +846,13 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
             failure: None,
             still,
         };
-        let result = solver.integrate(&mut ode, t_a, &mut self.y, &mut self.quad, t_b);
+        let call = Call {
+            t0: t_a,
+            t_end: t_b,
+            y: &mut self.y,
+            quad: &mut self.quad,
+        };
+        let result = solver.integrate(&mut ode, call);
         let failure = ode.failure.take();
         if let Some(f) = failure {
             return Err(StepError::Failed(f));

@@ -53,7 +53,7 @@ mod system;
 mod types;
 mod warm;
 
-pub use integrator::Integrator;
+pub use integrator::{Call, Integrator};
 pub use radau5::{Checkpoint, Radau5};
 pub use rk4::Rk4;
 pub use system::{EventAction, MAX_EVENTS, MAX_KEY, MAX_QUAD, OdeSystem};

@@ -2,9 +2,9 @@
 //! paper, with events located on the cubic Hermite interpolant and
 //! quadratures integrated with the RK4 stage weights.
 
-use crate::checks::{all_finite, check_args, is_quiescent};
+use crate::checks::{all_finite, is_quiescent};
 use crate::events::{EventCounter, EventTracker, quad_on_dense};
-use crate::integrator::Integrator;
+use crate::integrator::{Call, Integrator};
 use crate::system::{MAX_QUAD, OdeSystem};
 use crate::types::{Settings, SolverError, Stats, StepReport};
 use crate::warm::{WordReader, WordWriter};
@@ -135,12 +135,10 @@ impl<const N: usize> Rk4<N> {
     fn run<S: OdeSystem<N> + ?Sized>(
         &mut self,
         sys: &mut S,
-        t0: f64,
-        y: &mut [f64; N],
-        quad: &mut [f64; MAX_QUAD],
-        t_end: f64,
+        call: Call<'_, N>,
         rep: &mut StepReport,
     ) -> Result<(), SolverError> {
+        let Call { t0, t_end, y, quad } = call;
         let st = self.settings;
         let nq = sys.n_quadratures().min(MAX_QUAD);
         let mut t = t0;
@@ -225,52 +223,43 @@ impl<const N: usize> Rk4<N> {
 }
 
 impl<const N: usize> Integrator<N> for Rk4<N> {
-    fn integrate<S: OdeSystem<N> + ?Sized>(
+    fn check_method(&self) -> Result<(), SolverError> {
+        if self.h > 0.0 && self.h.is_finite() {
+            Ok(())
+        } else {
+            Err(SolverError::InvalidInput(
+                "RK4 step size must be finite and > 0",
+            ))
+        }
+    }
+
+    fn advance<S: OdeSystem<N> + ?Sized>(
         &mut self,
         sys: &mut S,
-        t0: f64,
-        y: &mut [f64; N],
-        quad: &mut [f64; MAX_QUAD],
-        t_end: f64,
+        call: Call<'_, N>,
     ) -> Result<StepReport, SolverError> {
-        check_args(t0, y, t_end, &self.settings)?;
-        if !(self.h > 0.0 && self.h.is_finite()) {
-            return Err(SolverError::InvalidInput(
-                "RK4 step size must be finite and > 0",
-            ));
-        }
-        let mut rep = StepReport::start(t0);
-        if t_end == t0 {
-            return Ok(rep);
-        }
-        let rhs0 = self.stats.rhs_evals;
-        let mut yc = *y;
-        let mut qc = *quad;
-        let res = self.run(sys, t0, &mut yc, &mut qc, t_end, &mut rep);
-        rep.rhs_evals = self.stats.rhs_evals - rhs0;
-        res.map(|()| {
-            *y = yc;
-            *quad = qc;
-            rep
-        })
+        let mut rep = StepReport::start(call.t0);
+        let mut yc = *call.y;
+        let mut qc = *call.quad;
+        let copy = Call {
+            y: &mut yc,
+            quad: &mut qc,
+            ..call
+        };
+        self.run(sys, copy, &mut rep)?;
+        *call.y = yc;
+        *call.quad = qc;
+        Ok(rep)
     }
 
     fn reset(&mut self) {}
 
-    fn stats(&self) -> &Stats {
-        &self.stats
+    fn parts(&self) -> (&Settings, &Stats) {
+        (&self.settings, &self.stats)
     }
 
-    fn reset_stats(&mut self) {
-        self.stats = Stats::default();
-    }
-
-    fn settings(&self) -> &Settings {
-        &self.settings
-    }
-
-    fn settings_mut(&mut self) -> &mut Settings {
-        &mut self.settings
+    fn parts_mut(&mut self) -> (&mut Settings, &mut Stats) {
+        (&mut self.settings, &mut self.stats)
     }
 
     /// RK4 has no warm state besides its step size, which is saved.

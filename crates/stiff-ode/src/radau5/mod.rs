@@ -26,9 +26,9 @@ mod quadrature;
 mod state;
 mod step;
 
-use crate::checks::{all_finite, check_args, is_quiescent};
+use crate::checks::{all_finite, is_quiescent};
 use crate::events::{EventCounter, EventTracker};
-use crate::integrator::Integrator;
+use crate::integrator::{Call, Integrator};
 use crate::radau_coeffs::RadauCoeffs;
 use crate::system::{MAX_QUAD, OdeSystem};
 use crate::types::{Settings, SolverError, Stats, StepReport};
@@ -373,30 +373,23 @@ fn complete_integrands<const N: usize, S: OdeSystem<N> + ?Sized>(
 }
 
 impl<const N: usize> Integrator<N> for Radau5<N> {
-    fn integrate<S: OdeSystem<N> + ?Sized>(
+    fn advance<S: OdeSystem<N> + ?Sized>(
         &mut self,
         sys: &mut S,
-        t0: f64,
-        y: &mut [f64; N],
-        quad: &mut [f64; MAX_QUAD],
-        t_end: f64,
+        call: Call<'_, N>,
     ) -> Result<StepReport, SolverError> {
-        check_args(t0, y, t_end, &self.settings)?;
-        let mut rep = StepReport::start(t0);
-        if t_end == t0 {
-            return Ok(rep);
-        }
+        let Call { t0, t_end, y, quad } = call;
         let nq = sys.n_quadratures().min(MAX_QUAD);
         let link = self.call_link(sys, t0, y, quad, nq);
         if self.inside_pending_step(link, t_end) {
             // (this cannot fail, so nothing needs saving)
             self.interpolate_pending(t_end, y, quad, nq);
+            let mut rep = StepReport::start(t0);
             rep.t = t_end;
             self.finish(sys, link, t_end, y, quad);
             return Ok(rep);
         }
         let saved_warm = self.warm;
-        let rhs0 = self.stats.rhs_evals;
         let mut p = Point {
             t: t0,
             y: *y,
@@ -406,8 +399,7 @@ impl<const N: usize> Integrator<N> for Radau5<N> {
             g0_ok: false,
         };
         match self.run(sys, &mut p, t_end, link) {
-            Ok(mut rep) => {
-                rep.rhs_evals = self.stats.rhs_evals - rhs0;
+            Ok(rep) => {
                 *y = p.y;
                 *quad = p.quad;
                 Ok(rep)
@@ -427,20 +419,12 @@ impl<const N: usize> Integrator<N> for Radau5<N> {
         self.warm = Warm::new();
     }
 
-    fn stats(&self) -> &Stats {
-        &self.stats
+    fn parts(&self) -> (&Settings, &Stats) {
+        (&self.settings, &self.stats)
     }
 
-    fn reset_stats(&mut self) {
-        self.stats = Stats::default();
-    }
-
-    fn settings(&self) -> &Settings {
-        &self.settings
-    }
-
-    fn settings_mut(&mut self) -> &mut Settings {
-        &mut self.settings
+    fn parts_mut(&mut self) -> (&mut Settings, &mut Stats) {
+        (&mut self.settings, &mut self.stats)
     }
 
     fn save_warm(&self, out: &mut Vec<u64>) {

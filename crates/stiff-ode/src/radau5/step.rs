@@ -241,7 +241,12 @@ impl<const N: usize> Radau5<N> {
             None => end_rates = self.keep_step(sys, p, ctx, step, &acc),
         }
         if p.t < ctx.t_end && p.t != t {
-            self.next_start(sys, p, ctx, end_rates)?;
+            // f and the integrands at the new start; after an event the
+            // carried step size is capped for the new mode's transient
+            self.start_rates(sys, p, ctx, end_rates)?;
+            if self.warm.first {
+                self.cap_restart_h(&p.y, &p.f0, &ctx.scale, ctx.rtol);
+            }
         }
         Ok(false)
     }
@@ -331,22 +336,5 @@ impl<const N: usize> Radau5<N> {
             p.t = acc.t1;
             known.then_some((step.f1, step.gs[2]))
         }
-    }
-
-    /// `f` and the integrands at the new step start `p`: `known` from the
-    /// last stage of the step that ends there, else evaluated. After an
-    /// event the carried step size is capped for the new mode's transient.
-    fn next_start<S: OdeSystem<N> + ?Sized>(
-        &mut self,
-        sys: &mut S,
-        p: &mut Point<N>,
-        ctx: &CallCtx<N>,
-        known: Option<EndRates<N>>,
-    ) -> Result<(), SolverError> {
-        self.start_rates(sys, p, ctx, known)?;
-        if self.warm.first {
-            self.cap_restart_h(&p.y, &p.f0, &ctx.scale, ctx.rtol);
-        }
-        Ok(())
     }
 }
