@@ -315,6 +315,12 @@ impl HybridModel<N_STATES> for ValveModel {
 
     hybrid_model::delegate_variables!(vars);
 
+    /// `p_u`, `p_d`, `h_c` as held.
+    fn inputs(&self, u: &mut [f64]) {
+        let i = &self.vars.inputs;
+        u[..N_INPUTS].copy_from_slice(&[i.p_u, i.p_d, i.h_c]);
+    }
+
     /// The importer's tolerance is the integrator's `solver.rtol`.
     fn set_tolerance(&mut self, rtol: f64) -> ModelResult<()> {
         let var = description::DESCRIPTION
@@ -769,5 +775,23 @@ impl Valve {
     pub fn outputs(&self) -> Outputs {
         let m = self.sim.model();
         m.outputs_at(&m.input_values(), self.sim.states(), self.sim.quadratures())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inputs_are_what_get_real_returns() {
+        let mut m = ValveModel::with_params(Variables::start_values().params);
+        for (k, &r) in ValveModel::INPUTS.iter().enumerate() {
+            m.set_real(r, 1e5 * (k as f64 + 1.5)).unwrap();
+        }
+        let mut u = [f64::NAN; N_INPUTS];
+        HybridModel::inputs(&m, &mut u);
+        for (k, &r) in ValveModel::INPUTS.iter().enumerate() {
+            assert_eq!(Some(u[k]), m.get_real(r), "input {k}");
+        }
     }
 }

@@ -130,6 +130,14 @@ pub trait HybridModel<const N: usize>:
     /// Sets the Real variable `vr` (checked by the layer to be settable now, finite and in
     /// range). An `Err` explains why the value is refused.
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()>;
+    /// The continuous inputs ([`INPUTS`](Self::INPUTS), in that order) into `u`: what
+    /// [`get_real`](Self::get_real) returns for them. A model that holds them together may copy
+    /// them instead of looking each up (the layer reads them at every step).
+    fn inputs(&self, u: &mut [f64]) {
+        for (x, &vr) in u.iter_mut().zip(Self::INPUTS) {
+            *x = self.get_real(vr).unwrap_or(f64::NAN);
+        }
+    }
     /// The Integer variable `vr`.
     fn get_integer(&self, _vr: u32) -> Option<i32> {
         None

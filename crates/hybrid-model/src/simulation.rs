@@ -568,9 +568,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
     /// The current continuous inputs, read from the model.
     pub fn inputs(&self) -> [f64; MAX_INPUTS] {
         let mut u = [0.0; MAX_INPUTS];
-        for (i, &vr) in M::INPUTS.iter().enumerate() {
-            u[i] = self.model.get_real(vr).unwrap_or(f64::NAN);
-        }
+        self.model.inputs(&mut u[..Self::N_U]);
         u
     }
 
