@@ -36,6 +36,11 @@ pub(crate) struct RadauCoeffs {
     /// `(c1, c2, 1)`: the derivative of the collocation polynomial is
     /// `u'(t0 + s h) = sum_j f(Y_j) lag3[j](s)`.
     pub lag3: [[f64; 3]; 3],
+    /// `lag[i][k] / (k + 1)`: the monomial coefficients of `int_0^s l_i`
+    /// divided by `s` (for [`quad_weights`](Self::quad_weights)).
+    lag_int: [[f64; 4]; 4],
+    /// `lag3[j][k] / (k + 1)` (for [`stage_weights`](Self::stage_weights)).
+    lag3_int: [[f64; 3]; 3],
     /// `bh - b`: embedded minus Radau weights on the stage values (the
     /// embedded formula adds `gamma0` on the value at the step start).
     pub bd: [f64; 3],
@@ -213,6 +218,8 @@ impl RadauCoeffs {
         let lag = lagrange_basis([0.0, c[0], c[1], c[2]]);
         let lag3 = lagrange_basis(c);
         Self {
+            lag_int: integrated(&lag),
+            lag3_int: integrated(&lag3),
             c,
             gamma,
             alpha,
@@ -236,32 +243,40 @@ impl RadauCoeffs {
     /// invariant of the ODE holds between them exactly, as at step ends); at
     /// `theta = 1` they are the Radau weights `b`.
     pub fn stage_weights(&self, theta: f64) -> [f64; 3] {
-        let mut w = [0.0; 3];
-        for (wi, li) in w.iter_mut().zip(&self.lag3) {
-            let mut acc = 0.0;
-            for d in (0..3).rev() {
-                acc = acc * theta + li[d] / (d + 1) as f64;
-            }
-            *wi = acc * theta;
-        }
-        w
+        horner_integrals(&self.lag3_int, theta)
     }
 
     /// `int_0^theta l_i(s) ds` for the Lagrange basis on `(0, c1, c2, 1)`:
     /// weights of the integrands at those nodes for the integral over the
     /// first `theta` of a step.
     pub fn quad_weights(&self, theta: f64) -> [f64; 4] {
-        let mut w = [0.0; 4];
-        for (wi, li) in w.iter_mut().zip(&self.lag) {
-            // Horner on sum_k li[k] theta^(k+1) / (k+1)
-            let mut acc = 0.0;
-            for d in (0..4).rev() {
-                acc = acc * theta + li[d] / (d + 1) as f64;
-            }
-            *wi = acc * theta;
-        }
-        w
+        horner_integrals(&self.lag_int, theta)
     }
+}
+
+/// `p[i][k] / (k + 1)`: the coefficients of `int_0^s p_i` divided by `s`.
+fn integrated<const M: usize>(p: &[[f64; M]; M]) -> [[f64; M]; M] {
+    let mut q = [[0.0; M]; M];
+    for (qi, pi) in q.iter_mut().zip(p) {
+        for d in 0..M {
+            qi[d] = pi[d] / (d + 1) as f64;
+        }
+    }
+    q
+}
+
+/// `theta sum_k q[i][k] theta^k` for each row, by Horner.
+#[inline]
+fn horner_integrals<const M: usize>(q: &[[f64; M]; M], theta: f64) -> [f64; M] {
+    let mut w = [0.0; M];
+    for (wi, qi) in w.iter_mut().zip(q) {
+        let mut acc = 0.0;
+        for d in (0..M).rev() {
+            acc = acc * theta + qi[d];
+        }
+        *wi = acc * theta;
+    }
+    w
 }
 
 #[cfg(test)]
