@@ -29,15 +29,14 @@ pub(crate) struct RadauCoeffs {
     pub e: [f64; 3],
     /// The Butcher matrix `A` (its last row is the weight vector `b`).
     pub a: [[f64; 3]; 3],
-    /// Monomial coefficients of the Lagrange basis on the nodes
-    /// `(0, c1, c2, 1)`: `l_i(s) = sum_k lag[i][k] s^k`.
-    pub lag: [[f64; 4]; 4],
     /// Monomial coefficients of the Lagrange basis on the stage nodes
     /// `(c1, c2, 1)`: the derivative of the collocation polynomial is
     /// `u'(t0 + s h) = sum_j f(Y_j) lag3[j](s)`.
     pub lag3: [[f64; 3]; 3],
-    /// `lag[i][k] / (k + 1)`: the monomial coefficients of `int_0^s l_i`
-    /// divided by `s` (for [`quad_weights`](Self::quad_weights)).
+    /// For the Lagrange basis on the nodes `(0, c1, c2, 1)`,
+    /// `l_i(s) = sum_k lag[i][k] s^k`: `lag[i][k] / (k + 1)`, the monomial
+    /// coefficients of `int_0^s l_i` divided by `s` (for
+    /// [`quad_weights`](Self::quad_weights)).
     lag_int: [[f64; 4]; 4],
     /// `lag3[j][k] / (k + 1)` (for [`stage_weights`](Self::stage_weights)).
     lag3_int: [[f64; 3]; 3],
@@ -228,7 +227,6 @@ impl RadauCoeffs {
             ti,
             e,
             a,
-            lag,
             lag3,
             bd,
             bt,
