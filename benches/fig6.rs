@@ -51,7 +51,11 @@ fn once(p: &Parameters, h_c: f64, comm: f64, into: &mut Option<Run>) {
     }
 }
 
-/// The parameters of each method: reference (Radau rtol 1e-10), RK4 at 1 us, Radau rtol 1e-6.
+/// Looser Radau tolerances tried for the comparison at equal accuracy (the default is 1e-6).
+const LOOSER_RTOLS: [f64; 4] = [2e-6, 3e-6, 5e-6, 1e-5];
+
+/// The parameters of each method: reference (Radau rtol 1e-10), RK4 at 1 us, Radau at its
+/// default rtol (1e-6), and `radau@<rtol>`: Radau at another relative tolerance.
 fn method_params(name: &str) -> (Parameters, f64) {
     let start = Variables::start_values();
     let mut p = start.params;
@@ -62,7 +66,10 @@ fn method_params(name: &str) -> (Parameters, f64) {
             p.solver.h_fixed = 1e-6;
         }
         "radau" => {}
-        other => panic!("unknown method {other}"),
+        other => match other.strip_prefix("radau@").map(str::parse) {
+            Some(Ok(rtol)) => p.solver.rtol = rtol,
+            _ => panic!("unknown method {other}"),
+        },
     }
     (p, start.inputs.h_c)
 }
@@ -159,8 +166,9 @@ fn main() {
             k.median() / a.median(),
             k.stats.rhs_evals as f64 / a.stats.rhs_evals as f64
         );
+        let rk4_instructions = use_callgrind.then(|| instructions("rk4", comm)).flatten();
         if use_callgrind {
-            match (instructions("rk4", comm), instructions("radau", comm)) {
+            match (rk4_instructions, instructions("radau", comm)) {
                 (Some(ik), Some(ia)) => println!(
                     "instructions in run_fig6 (callgrind): RK4 {ik}, Radau {ia}, ratio {:.1}x",
                     ik as f64 / ia as f64
@@ -168,6 +176,7 @@ fn main() {
                 _ => println!("instructions: callgrind did not run"),
             }
         }
+        at_equal_accuracy(&r, &k, h_c, comm, rk4_instructions);
     }
 
     // Holding a steady state: 1 h simulated in 10 ms communication steps.
@@ -187,5 +196,36 @@ fn main() {
         s.quiescent,
         secs / steps as f64 * 1e6,
         (v.outputs().q_d - FIG6_Q0).abs() / FIG6_Q0
+    );
+}
+
+/// The comparison at equal accuracy: Radau at the loosest of `LOOSER_RTOLS` whose largest q_d
+/// error is still at most RK4's, with its steps and, if counted, its instruction ratio to RK4.
+fn at_equal_accuracy(reference: &Run, rk4: &Run, h_c: f64, comm: f64, rk4_instr: Option<u64>) {
+    let rk4_err = rk4.trace.max_q_d_difference(&reference.trace);
+    let mut best = None;
+    for rtol in LOOSER_RTOLS {
+        let (mut p, _) = method_params("radau");
+        p.solver.rtol = rtol;
+        let mut run = None;
+        once(&p, h_c, comm, &mut run);
+        let run = run.expect("one run");
+        let err = run.trace.max_q_d_difference(&reference.trace);
+        if err <= rk4_err {
+            best = Some((rtol, err, run.stats.steps));
+        }
+    }
+    let Some((rtol, err, steps)) = best else {
+        println!("at equal accuracy: no looser Radau tolerance keeps the q_d error within RK4's");
+        return;
+    };
+    let ratio = rk4_instr
+        .zip(instructions(&format!("radau@{rtol}"), comm))
+        .map_or("not counted".to_string(), |(ik, ia)| {
+            format!("{:.1}x", ik as f64 / ia as f64)
+        });
+    println!(
+        "at equal accuracy: Radau rtol {rtol:e} (max err q_d {err:.3e} <= RK4's {rk4_err:.3e}, \
+         {steps} steps), instruction ratio RK4 / Radau {ratio}"
     );
 }
