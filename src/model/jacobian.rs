@@ -12,7 +12,8 @@
 use super::contact::Contact;
 use super::equations::{CHAMBERS, Mode, N_STATES, PC, PM, PP, V, X};
 use super::geometry::Geometry;
-use super::variables::{Inputs, ModelSwitches};
+use super::valve::{R_M_MIN_DROP_PA, SIGMA_CAP, SIGMA_MIN_DROP_PA};
+use super::variables::{Inputs, ModelSwitches, vr};
 use hydraulics::orifice::{signed_root, signed_root_slope};
 
 /// Number of continuous inputs: `p_u`, `p_d`, `h_c`.
@@ -64,6 +65,22 @@ pub struct Partials {
     pub quad_u: [[f64; N_INPUTS]; N_INTEGRANDS],
 }
 
+/// The gradients of the quantities of [`evaluate`](super::equations::evaluate) at one point
+/// that the state derivatives and the outputs are made of.
+struct Gradients {
+    /// The acting chamber pressures m, c, p.
+    p: [Grad; 3],
+    /// Eq. 1-5: `q1, q2, qc, qt, qp`.
+    q: [Grad; 5],
+    /// Eq. 9 and Eq. 10: `f_s`, `f_d`.
+    f_s: Grad,
+    f_d: Grad,
+    /// The state derivatives.
+    rows: [Grad; N_STATES],
+    /// The integrands `[q_u, q_d, work_rate]`.
+    integrands: [Grad; N_INTEGRANDS],
+}
+
 /// The partial derivatives of Eq. 1-14 at state `y`, inputs `u` (with `h_c` as the valve
 /// reads it, `max(h_c, 0)`), in mode `mode`.
 pub fn partials(
@@ -73,6 +90,27 @@ pub fn partials(
     y: &[f64; N_STATES],
     mode: &Mode,
 ) -> Partials {
+    let d = gradients(g, sw, u, y, mode);
+    let mut out = Partials::default();
+    for i in 0..N_STATES {
+        out.dydt_y[i].copy_from_slice(&d.rows[i][..N_STATES]);
+        out.dydt_u[i].copy_from_slice(&d.rows[i][N_STATES..]);
+    }
+    for (k, gk) in d.integrands.iter().enumerate() {
+        out.quad_y[k].copy_from_slice(&gk[..N_STATES]);
+        out.quad_u[k].copy_from_slice(&gk[N_STATES..]);
+    }
+    out
+}
+
+#[inline(always)]
+fn gradients(
+    g: &Geometry,
+    sw: &ModelSwitches,
+    u: &Inputs,
+    y: &[f64; N_STATES],
+    mode: &Mode,
+) -> Gradients {
     let x = y[X];
     let v = y[V];
     // The acting chamber pressures: psi while liquid, the constant p_vap while cavitating.
@@ -217,16 +255,113 @@ pub fn partials(
     let a_out = if sw.eq14_literal { g.a_p } else { g.a_d };
     let gq_u = lin(1.0, &gq1, -g.a_u, &gv_eff);
     let gq_d: Grad = std::array::from_fn(|k| gqc[k] + gqp[k] + a_out * gv_eff[k]);
-    let integrands = [gq_u, gq_d, gwork];
+    Gradients {
+        p: gp,
+        q: [gq1, gq2, gqc, gqt, gqp],
+        f_s: gf_s,
+        f_d: gf_d,
+        rows,
+        integrands: [gq_u, gq_d, gwork],
+    }
+}
 
-    let mut out = Partials::default();
-    for i in 0..N_STATES {
-        out.dydt_y[i].copy_from_slice(&rows[i][..N_STATES]);
-        out.dydt_u[i].copy_from_slice(&rows[i][N_STATES..]);
+/// The gradient of `(p_down - p_vap) / (p_up - p_down)` as
+/// [`cavitation_index`](super::valve::cavitation_index) computes it: zero where it reports
+/// the cap.
+fn cavitation_index_gradient(p_up: (f64, &Grad), p_down: (f64, &Grad), p_vap: f64) -> Grad {
+    let drop = p_up.0 - p_down.0;
+    if drop < SIGMA_MIN_DROP_PA {
+        return ZERO;
     }
-    for (k, gk) in integrands.iter().enumerate() {
-        out.quad_y[k].copy_from_slice(&gk[..N_STATES]);
-        out.quad_u[k].copy_from_slice(&gk[N_STATES..]);
+    let sigma = (p_down.0 - p_vap) / drop;
+    if sigma >= SIGMA_CAP {
+        return ZERO;
     }
-    out
+    let gdrop = lin(1.0, p_up.1, -1.0, p_down.1);
+    scaled(1.0 / drop, &lin(1.0, p_down.1, -sigma, &gdrop))
+}
+
+/// The partial derivatives of every Real output of
+/// [`ValveModel::outputs_at`](super::valve::ValveModel::outputs_at) that is not a state or a
+/// quadrature, at state `y` and inputs `u` in mode `mode`: `emit(vr, d/d[x, v, psi_m, psi_c,
+/// psi_p], d/d[p_u, p_d, h_c], d/d[vol_u, vol_d, work])` (SI units of the output per unit
+/// of the state, input or quadrature). The derivatives of the branch the point is on, as in
+/// [`partials`].
+pub fn output_partials(
+    g: &Geometry,
+    sw: &ModelSwitches,
+    u: &Inputs,
+    y: &[f64; N_STATES],
+    mode: &Mode,
+    emit: &mut impl FnMut(u32, &[f64; N_STATES], &[f64; N_INPUTS], &[f64; N_INTEGRANDS]),
+) {
+    let d = gradients(g, sw, u, y, mode);
+    let no_quad = [0.0; N_INTEGRANDS];
+    let mut put = |vr: u32, gr: &Grad, dq: &[f64; N_INTEGRANDS]| {
+        let mut dy = [0.0; N_STATES];
+        let mut du = [0.0; N_INPUTS];
+        dy.copy_from_slice(&gr[..N_STATES]);
+        du.copy_from_slice(&gr[N_STATES..]);
+        emit(vr, &dy, &du, dq);
+    };
+    // The acting pressures, as `evaluate` gives them.
+    let mut p = [y[PM], y[PC], y[PP]];
+    for (pi, &cav) in p.iter_mut().zip(&mode.cavitating) {
+        if cav {
+            *pi = g.p_vap;
+        }
+    }
+    let [p_m, p_c, _] = p;
+    let [gp_m, gp_c, gp_p] = &d.p;
+    let (gpu, gpd) = (unit(IPU), unit(IPD));
+    put(vr::q_u, &d.integrands[0], &no_quad);
+    put(vr::q_d, &d.integrands[1], &no_quad);
+    put(vr::x, &unit(X), &no_quad);
+    let resting = mode.contact.is_resting();
+    put(vr::v, &if resting { ZERO } else { unit(V) }, &no_quad);
+    put(vr::p_m, gp_m, &no_quad);
+    put(vr::p_c, gp_c, &no_quad);
+    put(vr::p_p, gp_p, &no_quad);
+    put(vr::dp_c, &lin(1.0, gp_c, -1.0, &gpd), &no_quad);
+    // r_m = (p_m - p_c) / (p_u - p_c), constant below R_M_MIN_DROP_PA.
+    let drop = u.p_u - p_c;
+    let gr_m = if drop < R_M_MIN_DROP_PA {
+        ZERO
+    } else {
+        let r = (p_m - p_c) / drop;
+        let gnum = lin(1.0, gp_m, -1.0, gp_c);
+        let gdrop = lin(1.0, &gpu, -1.0, gp_c);
+        scaled(1.0 / drop, &lin(1.0, &gnum, -r, &gdrop))
+    };
+    put(vr::r_m, &gr_m, &no_quad);
+    let sigma = |up: (f64, &Grad), down: (f64, &Grad)| cavitation_index_gradient(up, down, g.p_vap);
+    put(vr::sigma_1, &sigma((u.p_u, &gpu), (p_m, gp_m)), &no_quad);
+    put(vr::sigma_2, &sigma((p_m, gp_m), (p_c, gp_c)), &no_quad);
+    put(vr::sigma_c, &sigma((p_c, gp_c), (u.p_d, &gpd)), &no_quad);
+    for (vr, gq) in [vr::q_1, vr::q_2, vr::q_c, vr::q_t, vr::q_p]
+        .into_iter()
+        .zip(&d.q)
+    {
+        put(vr, gq, &no_quad);
+    }
+    put(vr::F_s, &d.f_s, &no_quad);
+    put(vr::F_d, &d.f_d, &no_quad);
+    // vol_stored = stored_volume(y) - work + constants (valve.rs, outputs_at): d/dx is
+    // sum A_i psi_i / beta over the liquid chambers, d/dpsi_i the chamber's weight.
+    let vol = [
+        g.v_m + g.a_m * y[X],
+        g.v_c0 + g.a_c * y[X],
+        g.v_p0 + g.a_p * y[X],
+    ];
+    let vol0 = [g.v_m, g.v_c0, g.v_p0];
+    let area = [g.a_m, g.a_c, g.a_p];
+    let mut gstored = ZERO;
+    for i in 0..3 {
+        let cav = mode.cavitating[i];
+        gstored[CHAMBERS[i]] = if cav { vol0[i] } else { vol[i] } / g.beta;
+        if !cav {
+            gstored[X] += area[i] * y[CHAMBERS[i]] / g.beta;
+        }
+    }
+    put(vr::vol_stored, &gstored, &[0.0, 0.0, -1.0]);
 }

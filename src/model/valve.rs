@@ -13,7 +13,7 @@ use super::equations::{
     CHAMBERS, InputValues, Mode, N_STATES, V, X, evaluate, rates, stored_volume,
 };
 use super::geometry::{Geometry, ParamError};
-use super::jacobian::{N_INPUTS, partials};
+use super::jacobian::{N_INPUTS, output_partials, partials};
 use super::steady::{Branch, steady_state};
 use super::variables::{Outputs, Parameters, Variables, vr};
 
@@ -299,7 +299,6 @@ impl HybridModel<N_STATES> for ValveModel {
     const DESCRIPTION: &'static hybrid_model::Description = &description::DESCRIPTION;
     const INPUTS: &'static [u32] = &[vr::p_u, vr::p_d, vr::h_c];
     const N_QUAD: usize = N_QUAD;
-    const OUTPUT_INTEGRANDS: &'static [(u32, usize)] = &[(vr::q_u, Q_IN), (vr::q_d, Q_OUT)];
     type Mode = Mode;
 
     fn new() -> Self {
@@ -436,6 +435,29 @@ impl HybridModel<N_STATES> for ValveModel {
             jac.dq_dy[k] = d.quad_y[k];
             jac.dq_du[k][..N_INPUTS].copy_from_slice(&d.quad_u[k]);
         }
+        true
+    }
+
+    /// The analytic partial derivatives of the outputs ([`output_partials`]).
+    fn output_jacobian(
+        &self,
+        at: &At<'_, N_STATES>,
+        emit: &mut impl FnMut(u32, &hybrid_model::OutputPartials<N_STATES>),
+    ) -> bool {
+        let Some(g) = &self.geo else {
+            return false;
+        };
+        let sw = &self.vars.params.model;
+        let u = Self::inputs_of(at.u);
+        output_partials(g, sw, &u, at.y, &self.mode, &mut |vr, dy, du, dq| {
+            let mut row = hybrid_model::OutputPartials {
+                dy: *dy,
+                ..Default::default()
+            };
+            row.du[..N_INPUTS].copy_from_slice(du);
+            row.dq[..N_QUAD].copy_from_slice(dq);
+            emit(vr, &row);
+        });
         true
     }
 

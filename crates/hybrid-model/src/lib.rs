@@ -20,7 +20,8 @@ pub mod simulation;
 pub mod variables;
 
 pub use model::{
-    At, Description, HybridModel, Jacobian, MAX_INPUTS, ModelResult, SolverChoice, StateVar,
+    At, Description, HybridModel, Jacobian, MAX_INPUTS, ModelResult, OutputPartials, SolverChoice,
+    StateVar,
 };
 pub use simulation::{EventUpdate, MAX_LOGGED_SWITCHES, Simulation, StepError, Switch, Switches};
 pub use variables::{Causality, VarInfo, VarType, Variability};

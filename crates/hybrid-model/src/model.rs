@@ -69,6 +69,30 @@ impl<const N: usize> Default for Jacobian<N> {
     }
 }
 
+/// Partial derivatives of one Real output at one point in the current mode, in the output's
+/// unit per unit of the state, quadrature or input: by the `N` states (`dy`), the quadratures
+/// (`dq`, [`HybridModel::N_QUAD`] used) and the continuous inputs (`du`, in the order of
+/// [`HybridModel::INPUTS`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutputPartials<const N: usize> {
+    /// By the states.
+    pub dy: [f64; N],
+    /// By the quadratures.
+    pub dq: [f64; MAX_QUAD],
+    /// By the inputs.
+    pub du: [f64; MAX_INPUTS],
+}
+
+impl<const N: usize> Default for OutputPartials<N> {
+    fn default() -> Self {
+        OutputPartials {
+            dy: [0.0; N],
+            dq: [0.0; MAX_QUAD],
+            du: [0.0; MAX_INPUTS],
+        }
+    }
+}
+
 /// The integrator that Co-Simulation uses for a model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SolverChoice {
@@ -112,10 +136,6 @@ pub trait HybridModel<const N: usize>:
     /// Number of quadratures (`<= MAX_QUAD`), exposed to Model Exchange as the continuous
     /// states after the `N` others.
     const N_QUAD: usize = 0;
-    /// Outputs that are a quadrature integrand, as `(value reference, integrand index)`: their
-    /// directional derivatives come from [`jacobian`](Self::jacobian) as well.
-    const OUTPUT_INTEGRANDS: &'static [(u32, usize)] = &[];
-
     /// The discrete mode, for the event log and for telling whether two instants are in the
     /// same mode.
     type Mode: Copy + PartialEq + Debug + Send + 'static;
@@ -185,9 +205,20 @@ pub trait HybridModel<const N: usize>:
     /// Analytic partial derivatives of [`derivatives`](Self::derivatives) at `at` in the
     /// current mode, written into `jac` (which starts at zero). Returns `false` (the default)
     /// to leave them to finite differences. Co-Simulation's Radau uses them as its Jacobian,
-    /// and `fmi2GetDirectionalDerivative` for state derivatives and
-    /// [`OUTPUT_INTEGRANDS`](Self::OUTPUT_INTEGRANDS) by states and inputs.
+    /// and `fmi2GetDirectionalDerivative` for state derivatives by states and inputs.
     fn jacobian(&self, _at: &At<'_, N>, _jac: &mut Jacobian<N>) -> bool {
+        false
+    }
+
+    /// Analytic partial derivatives of the Real outputs of [`outputs`](Self::outputs) at `at`
+    /// in the current mode, one row per output through `emit(vr, row)` (outputs that are a
+    /// state or a quadrature need none). Returns `false` (the default) to leave them to finite
+    /// differences. `fmi2GetDirectionalDerivative` of outputs by states and inputs uses them.
+    fn output_jacobian(
+        &self,
+        _at: &At<'_, N>,
+        _emit: &mut impl FnMut(u32, &OutputPartials<N>),
+    ) -> bool {
         false
     }
 

@@ -10,7 +10,9 @@ use stiff_ode::{
 };
 
 use crate::bounds::{check_in_range, within_bounds};
-use crate::model::{At, HybridModel, Jacobian, MAX_INPUTS, ModelResult, SolverChoice};
+use crate::model::{
+    At, HybridModel, Jacobian, MAX_INPUTS, ModelResult, OutputPartials, SolverChoice,
+};
 use crate::variables::{Causality, VarInfo, VarType};
 
 /// Mode switches recorded in one step (the first this many are kept for the log).
@@ -1180,9 +1182,9 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
 
     /// Directional derivative of the Real `unknowns` (outputs, state derivatives, states)
     /// with respect to the Real `knowns` (states, inputs) along `seed` at the current point
-    /// in the current mode: from the model's analytic [`HybridModel::jacobian`] where it gives
-    /// one and every unknown is a state, a state derivative or one of
-    /// [`HybridModel::OUTPUT_INTEGRANDS`]; else by a central difference.
+    /// in the current mode: from the model's analytic [`HybridModel::jacobian`] and
+    /// [`HybridModel::output_jacobian`] where they cover every unknown; else by a central
+    /// difference.
     pub fn directional_derivative(
         &mut self,
         unknowns: &[u32],
@@ -1246,7 +1248,8 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
     }
 
     /// [`directional_derivative`](Self::directional_derivative) from the model's analytic
-    /// Jacobian; `false` (and `out` unspecified) where it does not cover the request.
+    /// [`HybridModel::jacobian`] (state derivatives) and [`HybridModel::output_jacobian`]
+    /// (outputs); `false` (and `out` unspecified) where they do not cover the request.
     fn analytic_directional(
         &self,
         unknowns: &[u32],
@@ -1269,42 +1272,60 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
             return false;
         }
         let u = self.inputs();
-        let mut jac = Jacobian::default();
-        if !self.model.jacobian(&self.point(&u), &mut jac) {
-            return false;
-        }
+        let at = self.point(&u);
+        // Each source of rows is evaluated once, and only if an unknown needs it.
+        let mut jac: Option<Option<Jacobian<N>>> = None;
+        let mut rows: Option<Option<Vec<(u32, OutputPartials<N>)>>> = None;
         for (o, &unknown) in out.iter_mut().zip(unknowns) {
-            // The row of the unknown: d/dy over the N states (quadratures: 0) and d/du.
-            let (dy, du): (&[f64; N], &[f64; MAX_INPUTS]) =
-                if let Some(i) = Self::derivative_index(unknown) {
-                    if i < N {
-                        (&jac.dy_dy[i], &jac.dy_du[i])
-                    } else {
-                        (&jac.dq_dy[i - N], &jac.dq_du[i - N])
-                    }
-                } else if let Some(&(_, k)) = M::OUTPUT_INTEGRANDS
-                    .iter()
-                    .find(|(vr, k)| *vr == unknown && *k < M::N_QUAD)
-                {
-                    (&jac.dq_dy[k], &jac.dq_du[k])
-                } else if let Some(i) = Self::state_index(unknown) {
-                    // a state by states: the seed of that state
-                    *o = knowns
-                        .iter()
-                        .zip(seed)
-                        .filter(|(k, _)| Self::state_index(**k) == Some(i))
-                        .map(|(_, s)| s)
-                        .sum();
-                    continue;
-                } else {
+            // The row of the unknown: by the N states, the quadratures and the inputs.
+            let zero_dq = [0.0; MAX_QUAD];
+            let (dy, dq, du): (&[f64; N], &[f64; MAX_QUAD], &[f64; MAX_INPUTS]);
+            let row;
+            if let Some(i) = Self::derivative_index(unknown) {
+                let jac = jac.get_or_insert_with(|| {
+                    let mut j = Jacobian::default();
+                    self.model.jacobian(&at, &mut j).then_some(j)
+                });
+                let Some(jac) = jac.as_ref() else {
                     return false;
                 };
+                (dy, dq, du) = if i < N {
+                    (&jac.dy_dy[i], &zero_dq, &jac.dy_du[i])
+                } else {
+                    (&jac.dq_dy[i - N], &zero_dq, &jac.dq_du[i - N])
+                };
+            } else if let Some(i) = Self::state_index(unknown) {
+                // a state by states: the seed of that state
+                *o = knowns
+                    .iter()
+                    .zip(seed)
+                    .filter(|(k, _)| Self::state_index(**k) == Some(i))
+                    .map(|(_, s)| s)
+                    .sum();
+                continue;
+            } else {
+                let rows = rows.get_or_insert_with(|| {
+                    let mut all = Vec::new();
+                    self.model
+                        .output_jacobian(&at, &mut |vr, r| all.push((vr, *r)))
+                        .then_some(all)
+                });
+                let Some(found) = rows
+                    .as_ref()
+                    .and_then(|all| all.iter().find(|(vr, _)| *vr == unknown))
+                else {
+                    return false;
+                };
+                row = found.1;
+                (dy, dq, du) = (&row.dy, &row.dq, &row.du);
+            }
             let mut sum = 0.0;
             for (&k, &s) in knowns.iter().zip(seed) {
                 sum += s * match classify(k) {
                     Some(Known::State(j)) if j < N => dy[j],
+                    Some(Known::State(j)) => dq[j - N],
                     Some(Known::Input(l)) => du[l],
-                    _ => 0.0,
+                    None => 0.0,
                 };
             }
             *o = sum;

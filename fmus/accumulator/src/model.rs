@@ -236,6 +236,28 @@ impl Storage {
         }
     }
 
+    /// `dp/dS` at pressure `p_pa`, Pa/m^3: `1 / C(p)` on either branch of [`pressure`](Self::pressure).
+    pub fn pressure_slope(&self, p_pa: f64) -> f64 {
+        1.0 / self.compliance(p_pa)
+    }
+
+    /// `dV_gas/dp` (m^3/Pa) and `dC/dp` (m^3/Pa^2) at pressure `p_pa`, as
+    /// [`gas_volume`](Self::gas_volume) and [`compliance`](Self::compliance) compute them:
+    /// above precharge `dV_gas/dp = -V_gas / (n p)` and `dC/dp = -(1 + 1/n) V_gas / (n p^2)`,
+    /// zero below.
+    pub fn gas_volume_and_compliance_slopes(&self, p_pa: f64) -> (f64, f64) {
+        if p_pa <= self.p_pre {
+            return (0.0, 0.0);
+        }
+        let dv_dp = -self.gas_volume(p_pa) / (self.n * p_pa);
+        let dc_dp = if self.has_gas() {
+            (1.0 + 1.0 / self.n) * dv_dp / p_pa
+        } else {
+            0.0
+        };
+        (dv_dp, dc_dp)
+    }
+
     /// The pressure at which the stored volume is `s_m3`, Pa.
     ///
     /// Below precharge `S` is linear. Above it, with `u = (p_pre / p)^(1/n)` in `(0, 1)`,
@@ -401,6 +423,49 @@ impl HybridModel<1> for Node {
         if let Some(d) = dq.get_mut(Q_VOL_IN) {
             *d = u[0];
         }
+    }
+
+    /// `dS/dt` by the flows, and by `S` and `dq_dp` through the linearisation term;
+    /// `dvol_in/dt = q_in` by `q_in`.
+    fn jacobian(&self, at: &At<'_, 1>, jac: &mut hybrid_model::Jacobian<1>) -> bool {
+        let Some(st) = &self.storage else {
+            return false;
+        };
+        jac.dy_du[0][..3].copy_from_slice(&[1.0, -1.0, -1.0]);
+        if let Some(p_0) = self.p_step_start {
+            let p = st.pressure(at.y[0]);
+            jac.dy_dy[0][0] = -at.u[U_DQ_DP] * st.pressure_slope(p);
+            jac.dy_du[0][U_DQ_DP] = -(p - p_0);
+        }
+        jac.dq_du[Q_VOL_IN][0] = 1.0;
+        true
+    }
+
+    /// `p`, `V_gas` and `C` by `S` through `dp/dS = 1 / C(p)` ([`Storage::pressure_slope`]),
+    /// `vol_stored` and `vol_out` by `S` and `vol_in`.
+    fn output_jacobian(
+        &self,
+        at: &At<'_, 1>,
+        emit: &mut impl FnMut(u32, &hybrid_model::OutputPartials<1>),
+    ) -> bool {
+        let Some(st) = &self.storage else {
+            return false;
+        };
+        let p = st.pressure(at.y[0]);
+        let dp_ds = st.pressure_slope(p);
+        let by_s = |d: f64| hybrid_model::OutputPartials {
+            dy: [d],
+            ..Default::default()
+        };
+        let (dv_dp, dc_dp) = st.gas_volume_and_compliance_slopes(p);
+        emit(vr::p, &by_s(dp_ds));
+        emit(vr::V_gas, &by_s(dv_dp * dp_ds));
+        emit(vr::C, &by_s(dc_dp * dp_ds));
+        emit(vr::vol_stored, &by_s(1.0));
+        let mut vol_out = by_s(-1.0);
+        vol_out.dq[Q_VOL_IN] = 1.0;
+        emit(vr::vol_out, &vol_out);
+        true
     }
 
     /// `S`, with an accumulator (else inactive, 1).

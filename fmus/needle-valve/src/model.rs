@@ -226,6 +226,35 @@ impl HybridModel<0> for NeedleValve {
         }
     }
 
+    /// `d vol/dt = q` by the inputs ([`NeedleValve::flow_rate_of_change`] along each input).
+    fn jacobian(&self, at: &At<'_, 0>, jac: &mut hybrid_model::Jacobian<0>) -> bool {
+        let u = Self::inputs_of(at.u);
+        for (k, d) in jac.dq_du[Q_VOL].iter_mut().take(3).enumerate() {
+            let mut along = [0.0; 3];
+            along[k] = 1.0;
+            *d = self.flow_rate_of_change(&u, along);
+        }
+        true
+    }
+
+    /// `q` as in [`jacobian`](HybridModel::jacobian), `A` by the opening
+    /// ([`NeedleValve::area_rate`]).
+    fn output_jacobian(
+        &self,
+        at: &At<'_, 0>,
+        emit: &mut impl FnMut(u32, &hybrid_model::OutputPartials<0>),
+    ) -> bool {
+        let mut jac = hybrid_model::Jacobian::default();
+        self.jacobian(at, &mut jac);
+        let mut q = hybrid_model::OutputPartials::default();
+        q.du = jac.dq_du[Q_VOL];
+        emit(vr::q, &q);
+        let mut a = hybrid_model::OutputPartials::default();
+        a.du[2] = self.area_rate(at.u[2], 1.0);
+        emit(vr::A, &a);
+        true
+    }
+
     fn mode(&self) {}
 
     fn outputs(&self, at: &At<'_, 0>, emit: &mut impl FnMut(u32, f64)) {

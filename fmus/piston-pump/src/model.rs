@@ -375,6 +375,14 @@ impl Pump {
     /// `n^2 V_disp / 6` times the sum of `cos(theta - phi_k)` over the delivering pistons, the
     /// speed change, and the pressure dependence of leakage and relief.
     pub fn flow_rate_of_change(&self, theta_rad: f64, u: &Inputs, dp_dt: f64, dn_dt: f64) -> f64 {
+        let (by_theta, [by_p, by_n]) = self.flow_partials(theta_rad, u)[0];
+        u.n * by_theta + by_p * dp_dt + by_n * dn_dt
+    }
+
+    /// The partial derivatives of `[q, q_disp, q_leak, q_relief]` at angle `theta_rad` and
+    /// inputs `u` in the current mode, each as (by `theta` (m^3/(s rad)), by `[p, n]`
+    /// (m^3/(s Pa), m^3/rad)): the derivatives of [`flows`] within the mode.
+    fn flow_partials(&self, theta_rad: f64, u: &Inputs) -> [(f64, [f64; 2]); 4] {
         let p = &self.vars.params;
         let delivering = (0..THROWS).filter(|&k| self.mode.delivering[k]);
         let slope: f64 = delivering
@@ -387,7 +395,11 @@ impl Pump {
         } else {
             0.0
         };
-        p.V_disp / 6.0 * (u.n * u.n * slope + dn_dt * shape) - (p.k_leak + relief_gain) * dp_dt
+        let disp = (u.n * p.V_disp / 6.0 * slope, [0.0, p.V_disp / 6.0 * shape]);
+        let leak = (0.0, [p.k_leak, 0.0]);
+        let relief = (0.0, [relief_gain, 0.0]);
+        let q = (disp.0, [-leak.1[0] - relief.1[0], disp.1[1]]);
+        [q, disp, leak, relief]
     }
 
     /// Recomputes the calculated parameters after a parameter changed (NaN while the
@@ -473,6 +485,36 @@ impl HybridModel<1> for Pump {
             let (q_disp, q_leak, q_relief) = flows(&self.vars.params, &self.mode, at.y[0], &u);
             *d = q_disp - q_leak - q_relief;
         }
+    }
+
+    /// `dtheta/dt = n` by `n`; `dvol/dt = q` as in [`output_jacobian`](HybridModel::output_jacobian).
+    fn jacobian(&self, at: &At<'_, 1>, jac: &mut hybrid_model::Jacobian<1>) -> bool {
+        jac.dy_du[0][U_N] = 1.0;
+        let rows = self.flow_partials(at.y[0], &Self::inputs_of(at.u));
+        jac.dq_dy[Q_VOL][0] = rows[0].0;
+        jac.dq_du[Q_VOL][..2].copy_from_slice(&rows[0].1);
+        true
+    }
+
+    /// The flows of [`Pump::flow_partials`]; `theta` is the state.
+    fn output_jacobian(
+        &self,
+        at: &At<'_, 1>,
+        emit: &mut impl FnMut(u32, &hybrid_model::OutputPartials<1>),
+    ) -> bool {
+        let rows = self.flow_partials(at.y[0], &Self::inputs_of(at.u));
+        for (vr, (dy, du)) in [vr::q, vr::q_disp, vr::q_leak, vr::q_relief]
+            .into_iter()
+            .zip(rows)
+        {
+            let mut row = hybrid_model::OutputPartials {
+                dy: [dy],
+                ..Default::default()
+            };
+            row.du[..2].copy_from_slice(&du);
+            emit(vr, &row);
+        }
+        true
     }
 
     /// `sin(theta - phi_k)` for the three pistons, `2 pi - theta`, and the pressure over the
