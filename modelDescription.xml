@@ -24,7 +24,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="PCFlowControlValve"
-  guid="{08e70446-5232-8f0b-9be6-d1c7fc241eab}"
+  guid="{dbcb286b-3dd2-861f-b257-55426d759b96}"
   description="Water-hydraulic two-way pressure-compensated flow control valve: a compensator (PC) valve with two serial throttles, a flow-force compensation ring and a viscous damper, upstream of a needle metering orifice (Suzuki and Urata, Section 3, Eq. 1-14)"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -644,8 +644,10 @@
          initial values; the spool starts at rest, so v, the volume integrals and the
          derivatives that are zero at rest depend on none. Each list is the union over the
          modes (moving, on either stop, stuck; the printed Eq. 9 and 14; water from the
-         temperature); tests/fmu_model_exchange.rs detects the lists by perturbing each known
-         through the C API and requires exactly these. -->
+         temperature) and over equal and unequal throttle overlaps (equal ones cancel psi_m
+         from F_s and make r_m 0.5); tests/fmu_model_exchange.rs detects the lists by
+         perturbing each known through the C API, counting moves beyond round-off
+         (fmus/common/me_checks.rs), and requires exactly these. -->
     <Outputs>
       <Unknown index="4" dependencies="2 3 7 73 74" dependenciesKind="dependent dependent dependent dependent dependent"/> <!-- q_d -->
       <Unknown index="5" dependencies="1 6 7 72" dependenciesKind="dependent dependent dependent dependent"/> <!-- q_u -->
@@ -673,7 +675,7 @@
     </Outputs>
     <Derivatives>
       <Unknown index="76" dependencies="7"/> <!-- der(x) -->
-      <Unknown index="77" dependencies="1 2 6 7 73 74"/> <!-- der(v) -->
+      <Unknown index="77" dependencies="1 2 6 7 72 73 74"/> <!-- der(v) -->
       <Unknown index="78" dependencies="1 6 72 73"/> <!-- der(psi_m) -->
       <Unknown index="79" dependencies="2 3 6 7 72 73 74"/> <!-- der(psi_c) -->
       <Unknown index="80" dependencies="2 6 7 73 74"/> <!-- der(psi_p) -->
@@ -682,7 +684,7 @@
       <Unknown index="83" dependencies="7"/> <!-- der(vol_work) -->
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="4" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_d -->
+      <Unknown index="4" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_d -->
       <Unknown index="5" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_u -->
       <Unknown index="6" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- x -->
       <Unknown index="7" dependencies=""/> <!-- v -->
@@ -696,10 +698,10 @@
       <Unknown index="15" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 60 64 65 68 69 70 71"/> <!-- sigma_c -->
       <Unknown index="16" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_1 -->
       <Unknown index="17" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_2 -->
-      <Unknown index="18" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_c -->
-      <Unknown index="19" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_t -->
+      <Unknown index="18" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_c -->
+      <Unknown index="19" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_t -->
       <Unknown index="20" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- q_p -->
-      <Unknown index="21" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- F_s -->
+      <Unknown index="21" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- F_s -->
       <Unknown index="22" dependencies=""/> <!-- F_d -->
       <Unknown index="23" dependencies=""/> <!-- vol_u -->
       <Unknown index="24" dependencies=""/> <!-- vol_d -->
@@ -715,7 +717,7 @@
       <Unknown index="79" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 55 56 57 58 59 64 65 68 69 70 71"/> <!-- der(psi_c) -->
       <Unknown index="80" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 52 53 54 56 57 58 59 64 65 68 69 70 71"/> <!-- der(psi_p) -->
       <Unknown index="81" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- der(vol_u) -->
-      <Unknown index="82" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- der(vol_d) -->
+      <Unknown index="82" dependencies="1 2 3 27 28 29 30 31 32 33 34 35 39 40 41 45 46 47 48 49 50 51 53 54 56 57 58 64 65 68 69 70 71"/> <!-- der(vol_d) -->
       <Unknown index="83" dependencies=""/> <!-- der(vol_work) -->
     </InitialUnknowns>
   </ModelStructure>

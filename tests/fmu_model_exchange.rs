@@ -1,8 +1,9 @@
 //! The valve's Model Exchange through its C API (checks shared by every FMU,
 //! `fmus/common/me_checks.rs`), at operating points that reach its modes: regulating at a
 //! high and a low inlet pressure, resting on the left stop below the spring setting, pushed
-//! against the right stop, stuck by Coulomb friction, the printed Eq. 9 and Eq. 14, chamber
-//! cavitation enabled, and water properties from the temperature.
+//! against the right stop, with unequal throttle overlaps, stuck by Coulomb friction, the
+//! printed Eq. 9 and Eq. 14, chamber cavitation enabled, and water properties from the
+//! temperature.
 
 mod common;
 #[macro_use]
@@ -28,7 +29,30 @@ fn subject() -> Subject<'static> {
                 &[pu(2.1e6), ("p_d", Start::Real(0.3e6))],
             ),
             p("on the left stop", &[pu(0.4e6)]),
-            p("on the right stop", &[pu(40e6)]),
+            // At 40 MPa the spool regulates at about 0.94 mm with the default stroke; a
+            // stroke of 0.9 mm puts it on the right stop, where x is pc.x_max. With equal
+            // throttles q1 = q2 makes r_m 0.5 and cancels psi_m from F_s (Eq. 9) whatever
+            // the spool does: unequal overlaps show what both depend on.
+            p(
+                "on the right stop, unequal throttle overlaps",
+                &[
+                    pu(40e6),
+                    ("pc.x_max", Start::Real(0.9e-3)),
+                    ("pc.h02", Start::Real(1.1e-3)),
+                ],
+            ),
+            p(
+                "regulating, unequal throttle overlaps",
+                &[pu(8e6), ("pc.h02", Start::Real(1.1e-3))],
+            ),
+            p(
+                "regulating, unequal throttle overlaps, water from the temperature",
+                &[
+                    pu(8e6),
+                    ("pc.h02", Start::Real(1.1e-3)),
+                    ("fluid.properties", Start::Integer(1)),
+                ],
+            ),
             p(
                 "stuck by friction",
                 &[pu(8e6), ("pc.F_c", Start::Real(5.0))],

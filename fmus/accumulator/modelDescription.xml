@@ -19,7 +19,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Accumulator"
-  guid="{5fecc795-9340-8a32-b0a7-9e09318d0f44}"
+  guid="{53cc4afa-1df9-863c-9fe6-9a15f4a91a64}"
   description="Pressure node of the paper's test rig (Section 4.1, Fig. 7): the line between pump, bypass and test valve with the pump's gas-charged accumulator; compressible line volume plus polytropic gas above the precharge pressure, optionally with a linearly implicit outflow"
   author="pc-flow-control-valve developers"
   version="0.1.0"
@@ -252,7 +252,7 @@
       <Unknown index="20" dependencies="1"/> <!-- der(vol_in) -->
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="5" dependencies="11 15 16"/> <!-- p -->
+      <Unknown index="5" dependencies="16"/> <!-- p -->
       <Unknown index="6" dependencies=""/> <!-- vol_stored -->
       <Unknown index="7" dependencies=""/> <!-- vol_in -->
       <Unknown index="8" dependencies=""/> <!-- vol_out -->

@@ -6,10 +6,10 @@
 //! checks with their own [`Subject`]:
 //!
 //! * [`declared_structure_covers_the_detected_sparsity`] perturbs every state and input at
-//!   every operating point, and every derivative or output that moves must be declared as
-//!   depending on it (`<Derivatives>`, `<Outputs>`); every parameter and input is perturbed
-//!   before initialization, and every initial unknown that moves must be declared as depending
-//!   on it (`<InitialUnknowns>`). The declared lists are the union over the points, which
+//!   every operating point, and every derivative or output that moves by more than round-off
+//!   ([`moves`]) must be declared as depending on it (`<Derivatives>`, `<Outputs>`); every
+//!   parameter and input is perturbed before initialization, and every initial unknown that
+//!   moves so must be declared as depending on it (`<InitialUnknowns>`). The declared lists are the union over the points, which
 //!   cover the model's modes: a declared dependency that no point shows fails too, so the
 //!   lists cannot grow beyond what the model does;
 //! * [`directional_derivatives_match_central_differences`] compares
@@ -538,7 +538,22 @@ fn observe(me: &Me<'_>, out_vrs: &[u32]) -> Vec<f64> {
     v
 }
 
-/// Adds to `seen` the unknowns (row indices) whose value differs between `base` and `moved`.
+/// How far a value must move, in units in the last place of the larger of the two values,
+/// for a perturbation to count as a dependency: the perturbations move a value that depends
+/// on the known by about 1e-6 of its size times the sensitivity (millions of ulps), while
+/// the same value computed along another path of floating-point operations (an iterative
+/// solution, a sum regrouped by the compiler) differs by a few ulps. A move from or to
+/// exactly zero always counts.
+pub const ROUND_OFF_ULPS: f64 = 64.0;
+
+/// Whether `moved` differs from `base` by more than round-off ([`ROUND_OFF_ULPS`]).
+pub fn moves(base: f64, moved: f64) -> bool {
+    let size = base.abs().max(moved.abs());
+    (moved - base).abs() > ROUND_OFF_ULPS * f64::EPSILON * size
+}
+
+/// Adds to `seen` the unknowns (row indices) whose value differs between `base` and `moved`
+/// by more than round-off ([`moves`]).
 fn record_moves(
     base: &[f64],
     moved: &[f64],
@@ -547,7 +562,7 @@ fn record_moves(
     seen: &mut BTreeMap<usize, BTreeSet<usize>>,
 ) {
     for ((b, m), &row) in base.iter().zip(moved).zip(rows) {
-        if b.to_bits() != m.to_bits() {
+        if moves(*b, *m) {
             seen.entry(row).or_default().insert(known);
         }
     }
