@@ -14,5 +14,5 @@ fuzz_target!(|data: &[u8]| {
         per_call: std::time::Duration::from_secs(2),
         ..api_ops::Limits::default()
     };
-    api_ops::run(data, &limits);
+    api_ops::run::<pc_flow_control_valve::ValveFmu>(data, &limits);
 });

@@ -1,6 +1,7 @@
 //! The node's shared library as an importer sees it (checks shared by the rig FMUs,
 //! `fmus/common/fmu_checks.rs`), and its Model Exchange
-//! through the C API (the suite of `fmus/common/me_checks.rs`).
+//! through the C API (the suite of `fmus/common/me_checks.rs`); random Co-Simulation call
+//! programs through the safe Rust API (`tests/common/reliability/api_ops.rs`).
 
 #[macro_use]
 #[path = "../../common/fmu_checks.rs"]
@@ -8,6 +9,12 @@ mod fmu_checks;
 #[macro_use]
 #[path = "../../common/me_checks.rs"]
 mod me_checks;
+#[macro_use]
+#[path = "../../../tests/common/reliability/api_ops.rs"]
+mod api_ops;
+#[allow(dead_code)]
+#[path = "../../../tests/common/reliability/prng.rs"]
+mod prng;
 
 use accumulator::fmu::table;
 use me_checks::{Point, Start, Subject};
@@ -48,3 +55,15 @@ fn subject() -> Subject<'static> {
 }
 
 me_suite!();
+
+// Random Co-Simulation call programs through the safe Rust API, every property of
+// `tests/common/reliability/api_ops.rs` checked after every call.
+sequence_suite!(
+    hybrid_model::Simulation<accumulator::model::Node, 1>,
+    api_ops::Depth {
+        steps_ok: 5_000,
+        steps_discarded: 20,
+        replays: 1_000,
+        round_trips: 1_000,
+    }
+);

@@ -1,5 +1,5 @@
 //! API-call programs over the safe Rust mirror of the FMI 2.0 functions,
-//! `fmi2_cs::Instance<ValveFmu>`: a byte string is decoded into a sequence of calls (which
+//! `fmi2_cs::Instance<M>` of any FMU model `M` of the workspace: a byte string is decoded into a sequence of calls (which
 //! function, which variables, which values, which times) and run against one instance, and
 //! every property below is checked after every call.
 //!
@@ -41,12 +41,6 @@ use fmi2_cs::{
     Causality, Fmi2Model, FmuState, Instance, LogRecord, MachineState, Status, VarInfo, VarType,
     Variability, sys,
 };
-use pc_flow_control_valve::ValveFmu;
-
-type Fmu = Instance<ValveFmu>;
-
-/// The valve's variable table (generated from `modelDescription.xml` by `fmi2-build`).
-const VARS: &[VarInfo] = <ValveFmu as Fmi2Model>::VARIABLES;
 
 /// Bounds of a run.
 #[derive(Debug, Clone)]
@@ -133,13 +127,95 @@ impl std::fmt::Display for Summary {
 }
 
 /// Runs the program `data` (see the module documentation); panics on a violated property.
-pub fn run(data: &[u8], limits: &Limits) -> Summary {
-    let mut r = Runner::new(data, limits.clone());
+pub fn run<M: Fmi2Model>(data: &[u8], limits: &Limits) -> Summary {
+    let mut r = Runner::<M>::new(data, limits.clone());
     while !r.src.done() {
         r.op();
     }
     r.summary.programs = 1;
     r.summary
+}
+
+/// What a fast run of random programs must reach, so that a generator that stopped getting
+/// deep fails instead of passing vacuously.
+#[derive(Debug, Clone, Copy)]
+pub struct Depth {
+    /// Successful steps.
+    pub steps_ok: u64,
+    /// Discarded steps (an FMU whose steps cannot be discarded: 0).
+    pub steps_discarded: u64,
+    /// Replays from restored states.
+    pub replays: u64,
+    /// State-byte round trips.
+    pub round_trips: u64,
+}
+
+/// Runs the programs `program(seed)` for `seeds` on `M` (panicking with the seed that
+/// violates a property), prints the summary, and checks that every state but fatal was
+/// visited and, for `programs >= fast`, that the run reached `depth`.
+pub fn check_random_programs<M: Fmi2Model>(
+    seeds: std::ops::Range<u64>,
+    program: impl Fn(u64) -> Vec<u8>,
+    fast: u64,
+    depth: Depth,
+) -> Summary {
+    let limits = Limits::default();
+    let started = Instant::now();
+    let mut total = Summary::default();
+    for seed in seeds.clone() {
+        let data = program(seed);
+        let result = std::panic::catch_unwind(|| run::<M>(&data, &limits));
+        match result {
+            Ok(s) => total.add(&s),
+            Err(_) => panic!(
+                "the program of seed {seed} violates a property on {} (message above); \
+                 FMU_SEQUENCES=1 FMU_SEQUENCES_SEED={seed} reproduces it",
+                M::MODEL_IDENTIFIER
+            ),
+        }
+    }
+    println!(
+        "{}: seeds {}..{}: {total} in {:?}",
+        M::MODEL_IDENTIFIER,
+        seeds.start,
+        seeds.end,
+        started.elapsed()
+    );
+    let [_, _, _, _, fatal] = total.by_status;
+    assert_eq!(fatal, 0);
+    for (i, count) in total.by_state.iter().take(6).enumerate() {
+        assert!(*count > 0, "state {i} never visited: {total}");
+    }
+    if seeds.end - seeds.start >= fast {
+        assert!(total.steps_ok > depth.steps_ok, "{total}");
+        assert!(total.steps_discarded >= depth.steps_discarded, "{total}");
+        assert!(total.replays > depth.replays, "{total}");
+        assert!(total.round_trips > depth.round_trips, "{total}");
+    }
+    total
+}
+
+/// Declares the test `random_api_sequences_keep_every_property` for the model type `$model`:
+/// 1000 seeded programs (`prng::program`; `FMU_SEQUENCES=<programs>` and
+/// `FMU_SEQUENCES_SEED=<first seed>` for a long run), which must reach `$depth`. The
+/// including crate has the modules `api_ops` and `prng` (`tests/common/reliability/`).
+#[allow(unused_macros)]
+macro_rules! sequence_suite {
+    ($model:ty, $depth:expr) => {
+        #[test]
+        fn random_api_sequences_keep_every_property() {
+            let env = |name: &str| {
+                std::env::var(name).ok().map(|v| {
+                    v.parse::<u64>()
+                        .unwrap_or_else(|_| panic!("{name}={v} is not a number"))
+                })
+            };
+            const FAST: u64 = 1000;
+            let n = env("FMU_SEQUENCES").unwrap_or(FAST);
+            let first = env("FMU_SEQUENCES_SEED").unwrap_or(0);
+            api_ops::check_random_programs::<$model>(first..first + n, prng::program, FAST, $depth);
+        }
+    };
 }
 
 // -------------------------------------------------------------------------------------------
@@ -305,8 +381,8 @@ fn allowed(f: Func, s: MachineState) -> bool {
 }
 
 /// The variable of base type `ty` with value reference `vr`.
-fn find(ty: VarType, vr: u32) -> Option<&'static VarInfo> {
-    VARS.iter().find(|v| v.ty == ty && v.vr == vr)
+fn find<M: Fmi2Model>(ty: VarType, vr: u32) -> Option<&'static VarInfo> {
+    M::VARIABLES.iter().find(|v| v.ty == ty && v.vr == vr)
 }
 
 /// May `v` be set in `s` (FMI 2.0 section 4.2.4, the footnotes of `fmi2SetXXX`)?
@@ -371,30 +447,31 @@ const STATUS_KINDS: [sys::fmi2StatusKind; 4] = [
 // -------------------------------------------------------------------------------------------
 // The runner
 
-struct Runner<'a> {
+struct Runner<'a, M: Fmi2Model> {
     src: Source<'a>,
-    inst: Fmu,
-    saved: Vec<FmuState<ValveFmu>>,
+    inst: Instance<M>,
+    saved: Vec<FmuState<M>>,
     history: VecDeque<String>,
     limits: Limits,
     summary: Summary,
 }
 
-fn new_instance(logging_on: bool) -> Fmu {
-    Fmu::new_with_memory_log("seq", <ValveFmu as Fmi2Model>::GUID, None, logging_on)
+fn new_instance<M: Fmi2Model>(logging_on: bool) -> Instance<M> {
+    Instance::new_with_memory_log("seq", M::GUID, None, logging_on)
         .unwrap_or_else(|log| panic!("instantiating the valve failed: {log:?}"))
 }
 
-fn real_outputs() -> impl Iterator<Item = &'static VarInfo> {
-    VARS.iter()
+fn real_outputs<M: Fmi2Model>() -> impl Iterator<Item = &'static VarInfo> {
+    M::VARIABLES
+        .iter()
         .filter(|v| v.ty == VarType::Real && v.causality == Causality::Output)
 }
 
-impl<'a> Runner<'a> {
+impl<'a, M: Fmi2Model> Runner<'a, M> {
     fn new(data: &'a [u8], limits: Limits) -> Self {
         Runner {
             src: Source { data, at: 0 },
-            inst: new_instance(false),
+            inst: new_instance::<M>(false),
             saved: Vec::new(),
             history: VecDeque::new(),
             limits,
@@ -424,7 +501,7 @@ impl<'a> Runner<'a> {
         f: Func,
         desc: String,
         refused: bool,
-        body: impl FnOnce(&mut Fmu) -> Status,
+        body: impl FnOnce(&mut Instance<M>) -> Status,
     ) -> Status {
         self.call(f, desc, refused, Next::Same, body)
     }
@@ -437,7 +514,7 @@ impl<'a> Runner<'a> {
         desc: String,
         refused: bool,
         next: Next,
-        body: impl FnOnce(&mut Fmu) -> Status,
+        body: impl FnOnce(&mut Instance<M>) -> Status,
     ) -> Status {
         let before = self.inst.machine_state();
         // Refused setters and steps, and discarded steps, must leave the model as it was.
@@ -561,11 +638,11 @@ impl<'a> Runner<'a> {
     fn pick_vr(&mut self) -> u32 {
         let b = self.src.u8();
         match b {
-            0..=239 => VARS[b as usize % VARS.len()].vr,
+            0..=239 => M::VARIABLES[b as usize % M::VARIABLES.len()].vr,
             240..=247 => self.src.u32(),
             248 => 0,
             249 => u32::MAX,
-            _ => VARS.iter().map(|v| v.vr).max().unwrap_or(0) + 1,
+            _ => M::VARIABLES.iter().map(|v| v.vr).max().unwrap_or(0) + 1,
         }
     }
 
@@ -636,19 +713,31 @@ impl<'a> Runner<'a> {
         }
     }
 
-    /// A valid value for an input: pressures 0..30 MPa (absolute, mostly above atmosphere),
-    /// opening 0..4 mm.
+    /// A valid value for an input: a pressure (Pa, from zero absolute) mostly above
+    /// atmospheric, up to 30 MPa over it; else inside its declared range, within four nominals
+    /// of zero on an unbounded side.
     fn input_value(&mut self, vr: u32) -> f64 {
+        const P_ATM: f64 = 101_325.0;
         let f = self.src.frac();
-        let v = find(VarType::Real, vr).expect("an input");
-        if v.max < 1.0 {
-            v.min + (v.max - v.min) * f
-        } else {
+        let v = find::<M>(VarType::Real, vr).expect("an input");
+        if v.unit == "Pa" && v.min <= P_ATM {
             match self.src.u8() % 8 {
                 0 => v.min,
-                1 => pc_flow_control_valve::model::scenario::P_ATM,
-                _ => pc_flow_control_valve::model::scenario::P_ATM + 30e6 * f,
+                1 => P_ATM,
+                _ => P_ATM + 30e6_f64.min(v.max - P_ATM) * f,
             }
+        } else {
+            let lo = if v.min.is_finite() {
+                v.min
+            } else {
+                -4.0 * v.nominal
+            };
+            let hi = if v.max.is_finite() {
+                v.max
+            } else {
+                4.0 * v.nominal
+            };
+            lo + (hi - lo) * f
         }
     }
 
@@ -667,7 +756,8 @@ impl<'a> Runner<'a> {
     }
 
     fn inputs() -> Vec<u32> {
-        VARS.iter()
+        M::VARIABLES
+            .iter()
             .filter(|v| v.causality == Causality::Input)
             .map(|v| v.vr)
             .collect()
@@ -844,7 +934,7 @@ impl<'a> Runner<'a> {
         let mut refused = false;
         for _ in 0..n {
             let vr = self.pick_vr();
-            let v = find(VarType::Real, vr);
+            let v = find::<M>(VarType::Real, vr);
             let x = self.real_value(v);
             refused |= v.is_none_or(|v| !settable(v, state) || !in_range(v, x));
             vrs.push(vr);
@@ -864,7 +954,7 @@ impl<'a> Runner<'a> {
 
     fn set_input(&mut self) {
         let vr = self.pick_from(&Self::inputs());
-        let v = find(VarType::Real, vr);
+        let v = find::<M>(VarType::Real, vr);
         let x = match v {
             Some(v) if v.causality == Causality::Input => self.input_value(vr),
             _ => self.real_value(v),
@@ -885,7 +975,7 @@ impl<'a> Runner<'a> {
         let vrs: Vec<u32> = (0..n).map(|_| self.pick_vr()).collect();
         let refused = vrs
             .iter()
-            .any(|&vr| find(VarType::Real, vr).is_none_or(|v| !readable(v, state)));
+            .any(|&vr| find::<M>(VarType::Real, vr).is_none_or(|v| !readable(v, state)));
         let mut values = vec![0.0; n];
         let status = self.same(
             Func::GetReal,
@@ -900,7 +990,7 @@ impl<'a> Runner<'a> {
 
     /// Reads all Real outputs; returns them if that succeeded.
     fn read_outputs(&mut self, desc: &str) -> Option<Vec<f64>> {
-        let vrs: Vec<u32> = real_outputs().map(|v| v.vr).collect();
+        let vrs: Vec<u32> = real_outputs::<M>().map(|v| v.vr).collect();
         let mut values = vec![0.0; vrs.len()];
         let refused = self.inst.machine_state() == MachineState::Instantiated;
         let status = self.same(Func::GetReal, desc.to_owned(), refused, |i| {
@@ -926,7 +1016,7 @@ impl<'a> Runner<'a> {
     fn set_integer(&mut self) {
         let vr = self.pick_vr();
         let x = self.int_value();
-        let v = find(VarType::Integer, vr);
+        let v = find::<M>(VarType::Integer, vr);
         let state = self.inst.machine_state();
         let refused = v.is_none_or(|v| {
             !(settable(v, state) && f64::from(x) >= v.min && f64::from(x) <= v.max)
@@ -942,7 +1032,7 @@ impl<'a> Runner<'a> {
     fn get_integer(&mut self) {
         let vr = self.pick_vr();
         let state = self.inst.machine_state();
-        let refused = find(VarType::Integer, vr).is_none_or(|v| !readable(v, state));
+        let refused = find::<M>(VarType::Integer, vr).is_none_or(|v| !readable(v, state));
         let mut x = [0];
         let status = self.same(
             Func::GetInteger,
@@ -951,7 +1041,7 @@ impl<'a> Runner<'a> {
             |i| i.get_integer(&[vr], &mut x),
         );
         if status == Status::Ok
-            && let Some(v) = find(VarType::Integer, vr)
+            && let Some(v) = find::<M>(VarType::Integer, vr)
             && !(f64::from(x[0]) >= v.min && f64::from(x[0]) <= v.max)
         {
             self.violated(&format!(
@@ -965,7 +1055,7 @@ impl<'a> Runner<'a> {
         let vr = self.pick_vr();
         let x = self.src.bool();
         let state = self.inst.machine_state();
-        let refused = find(VarType::Boolean, vr).is_none_or(|v| !settable(v, state));
+        let refused = find::<M>(VarType::Boolean, vr).is_none_or(|v| !settable(v, state));
         self.same(
             Func::SetBoolean,
             format!("fmi2SetBoolean(vr {vr} = {x})"),
@@ -977,7 +1067,7 @@ impl<'a> Runner<'a> {
     fn get_boolean(&mut self) {
         let vr = self.pick_vr();
         let state = self.inst.machine_state();
-        let refused = find(VarType::Boolean, vr).is_none_or(|v| !readable(v, state));
+        let refused = find::<M>(VarType::Boolean, vr).is_none_or(|v| !readable(v, state));
         let mut x = [false];
         self.same(
             Func::GetBoolean,
@@ -991,7 +1081,9 @@ impl<'a> Runner<'a> {
     fn strings(&mut self) {
         let n = self.src.u8() as usize % 2;
         let vrs: Vec<u32> = (0..n).map(|_| self.pick_vr()).collect();
-        let refused = vrs.iter().any(|&vr| find(VarType::String, vr).is_none());
+        let refused = vrs
+            .iter()
+            .any(|&vr| find::<M>(VarType::String, vr).is_none());
         if self.src.bool() {
             let values = vec!["x"; n];
             self.same(
@@ -1102,7 +1194,7 @@ impl<'a> Runner<'a> {
         }
     }
 
-    fn keep(&mut self, s: FmuState<ValveFmu>) {
+    fn keep(&mut self, s: FmuState<M>) {
         if self.saved.len() < self.limits.max_states {
             self.saved.push(s);
         } else {
@@ -1239,7 +1331,7 @@ impl<'a> Runner<'a> {
 
     fn debug_logging(&mut self) {
         let on = self.src.bool();
-        let all = fmi2_cs::all_categories(<ValveFmu as Fmi2Model>::LOG_CATEGORIES);
+        let all = fmi2_cs::all_categories(M::LOG_CATEGORIES);
         let n = self.src.u8() as usize % 3;
         let mut cats: Vec<&str> = Vec::new();
         let mut refused = false;
@@ -1261,7 +1353,7 @@ impl<'a> Runner<'a> {
     }
 
     fn directional(&mut self) {
-        let outputs: Vec<u32> = real_outputs().map(|v| v.vr).collect();
+        let outputs: Vec<u32> = real_outputs::<M>().map(|v| v.vr).collect();
         let inputs = Self::inputs();
         let state = self.inst.machine_state();
         let nu = 1 + self.src.u8() as usize % 3;
@@ -1278,7 +1370,7 @@ impl<'a> Runner<'a> {
             })
             .collect();
         let bad_unknown = unknowns.iter().any(|&vr| {
-            find(VarType::Real, vr).is_none_or(|v| {
+            find::<M>(VarType::Real, vr).is_none_or(|v| {
                 !matches!(
                     v.causality,
                     Causality::Output | Causality::CalculatedParameter | Causality::Local
@@ -1287,7 +1379,7 @@ impl<'a> Runner<'a> {
         });
         let bad_known = knowns.iter().zip(&seeds).any(|(&vr, s)| {
             !s.is_finite()
-                || find(VarType::Real, vr).is_none_or(|v| match v.causality {
+                || find::<M>(VarType::Real, vr).is_none_or(|v| match v.causality {
                     Causality::Input => false,
                     Causality::Parameter => {
                         v.variability != Variability::Tunable
@@ -1318,7 +1410,7 @@ impl<'a> Runner<'a> {
         for _ in 0..n {
             let vr = self.pick_from(&inputs);
             let order = [1, 2, 1, 1, 2, 0, 3, -1][self.src.u8() as usize % 8];
-            let v = find(VarType::Real, vr);
+            let v = find::<M>(VarType::Real, vr);
             let x = match v {
                 Some(v) if v.causality == Causality::Input && self.src.u8() < 200 => {
                     // A rate that can take the input across its range within 1 ms to 10 s.
@@ -1348,14 +1440,14 @@ impl<'a> Runner<'a> {
     }
 
     fn get_output_derivatives(&mut self) {
-        let outputs: Vec<u32> = real_outputs().map(|v| v.vr).collect();
+        let outputs: Vec<u32> = real_outputs::<M>().map(|v| v.vr).collect();
         let n = 1 + self.src.u8() as usize % 3;
         let vrs: Vec<u32> = (0..n).map(|_| self.pick_from(&outputs)).collect();
         let orders: Vec<i32> = (0..n)
             .map(|_| [1, 1, 1, 2, 0][self.src.u8() as usize % 5])
             .collect();
         let refused = vrs.iter().zip(&orders).any(|(&vr, &o)| {
-            o < 1 || find(VarType::Real, vr).is_none_or(|v| v.causality != Causality::Output)
+            o < 1 || find::<M>(VarType::Real, vr).is_none_or(|v| v.causality != Causality::Output)
         });
         let mut out = vec![0.0; n];
         let status = self.same(
@@ -1463,12 +1555,12 @@ impl<'a> Runner<'a> {
         let good = !self.src.u8().is_multiple_of(4);
         let logging = self.src.bool();
         let guid = if good {
-            <ValveFmu as Fmi2Model>::GUID.to_owned()
+            M::GUID.to_owned()
         } else {
             "{00000000-0000-0000-0000-000000000000}".to_owned()
         };
         self.remember(format!("fmi2Instantiate(guid {guid}, loggingOn {logging})"));
-        match Fmu::new_with_memory_log("seq", &guid, None, logging) {
+        match Instance::<M>::new_with_memory_log("seq", &guid, None, logging) {
             Ok(i) if good => self.inst = i,
             Ok(_) => self.violated("a wrong GUID was accepted"),
             Err(log) if good => self.violated(&format!("instantiation failed: {log:?}")),

@@ -12,6 +12,7 @@
 //! the fuzz targets in `fuzz/` include them by path.
 #![allow(dead_code)]
 
+#[macro_use]
 pub mod api_ops;
 pub mod c_fmu;
 pub mod prng;

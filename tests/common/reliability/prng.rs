@@ -46,3 +46,10 @@ impl Rng {
         (0..n).map(|_| self.next_u64() as u8).collect()
     }
 }
+
+/// The API-call program of `seed` (`api_ops.rs`): 200 to 2200 random bytes.
+pub fn program(seed: u64) -> Vec<u8> {
+    let mut rng = Rng::new(seed);
+    let n = 200 + rng.below(2000) as usize;
+    rng.bytes(n)
+}
