@@ -440,12 +440,18 @@ fn payload_with_an_unknown_field_is_refused() {
     );
 }
 
+/// The base state of the valve's fuzz cases: in the middle of the transient of an inlet step
+/// from 2 to 14 MPa.
+fn valve_base() -> sbc::Base<pc_flow_control_valve::ValveFmu> {
+    sbc::Base::new(&[("p_u", 2.1e6)], &[("p_u", 14.1e6)])
+}
+
 /// The committed fuzzer cases (tests/cases/state_bytes/) keep passing.
 #[test]
 fn fuzz_regression_cases() {
     // FMU_CASES_DIR replays another directory, e.g. a whole fuzz corpus.
     let (dir, entries) = reliability::regression_cases("state_bytes");
-    let mut base = sbc::Base::new();
+    let mut base = valve_base();
     let (mut n, mut accepted) = (0, 0);
     // FMU_CASES_LIST=1 prints each case with its outcome.
     let list = std::env::var_os("FMU_CASES_LIST").is_some();
@@ -482,7 +488,7 @@ fn write_fuzz_seeds() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz");
     let corpus = root.join("corpus/state_bytes");
     std::fs::create_dir_all(&corpus).expect("corpus dir");
-    let base = sbc::Base::new();
+    let base = valve_base();
     let mut seeds: Vec<Vec<u8>> = Vec::new();
     let genuine = base.bytes.clone();
     seeds.push([&[0u8][..], &genuine].concat());

@@ -12,7 +12,8 @@ use std::cell::RefCell;
 use libfuzzer_sys::fuzz_target;
 
 thread_local! {
-    static BASE: RefCell<state_bytes_check::Base> = RefCell::new(state_bytes_check::Base::new());
+    static BASE: RefCell<state_bytes_check::Base<pc_flow_control_valve::ValveFmu>> =
+        RefCell::new(state_bytes_check::Base::new(&[("p_u", 2.1e6)], &[("p_u", 14.1e6)]));
 }
 
 fuzz_target!(|data: &[u8]| {

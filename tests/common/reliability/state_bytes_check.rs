@@ -1,10 +1,11 @@
-//! Arbitrary bytes against `fmi2DeSerializeFMUstate` of the valve (safe Rust API), and the
+//! Arbitrary bytes against `fmi2DeSerializeFMUstate` of any FMU model `M` of the workspace
+//! (safe Rust API, Co-Simulation), and the
 //! byte layout of serialized states (crates/fmi2-cs/src/state_bytes.rs) for building foreign
 //! and corrupted states.
 //!
 //! Shared, by `#[path]`, between `tests/fmu_state_bytes.rs` (the committed cases of
 //! `tests/cases/state_bytes/`) and the fuzz target `fuzz/fuzz_targets/state_bytes.rs`; it
-//! depends on nothing but `fmi2_cs` and the valve crate.
+//! depends on nothing but `fmi2_cs`.
 //!
 //! [`check`] frames its input in one of four ways (by the first byte), so that the fuzzer
 //! reaches every stage of the decoder: the layer's header and checksum, the model's JSON
@@ -22,9 +23,6 @@
 //! outputs or is discarded or refused with a logged reason.
 
 use fmi2_cs::{Causality, Fmi2Model, FmuState, Instance, MachineState, Status, VarType};
-use pc_flow_control_valve::ValveFmu;
-
-type Fmu = Instance<ValveFmu>;
 
 /// Offsets of a serialized state's fields (format version 1).
 #[derive(Debug, Clone, Copy)]
@@ -88,31 +86,35 @@ pub fn with_payload(genuine: &[u8], payload: &[u8]) -> Vec<u8> {
     b
 }
 
-/// A valve instance in the middle of a transient (inlet step from 2 to 14 MPa, 20 steps of
-/// 0.1 ms), its saved state and that state's genuine bytes.
-pub struct Base {
+/// An instance in the middle of a run (the Reals `before` set before initialization, `after`
+/// after it, then 20 steps of 0.1 ms), its saved state and that state's genuine bytes.
+pub struct Base<M: Fmi2Model> {
     /// The instance (restored to `state` before each check).
-    pub fmu: Fmu,
+    pub fmu: Instance<M>,
     /// The saved state.
-    pub state: FmuState<ValveFmu>,
+    pub state: FmuState<M>,
     /// `fmi2SerializeFMUstate` of `state`.
     pub bytes: Vec<u8>,
     /// The model payload of `state` (its `Fmi2Model::serialize_state`).
     pub model_bytes: Vec<u8>,
 }
 
-impl Base {
-    /// Builds the base instance; panics if the valve does not run.
-    pub fn new() -> Base {
-        let mut fmu = Fmu::new_with_memory_log("bytes", <ValveFmu as Fmi2Model>::GUID, None, false)
-            .expect("instantiate");
-        let ok = [
-            fmu.setup_experiment(None, 0.0, None),
-            fmu.set_real(&[vr("p_u")], &[2.1e6]),
-            fmu.enter_initialization_mode(),
-            fmu.exit_initialization_mode(),
-            fmu.set_real(&[vr("p_u")], &[14.1e6]),
-        ];
+impl<M: Fmi2Model> Base<M> {
+    /// Builds the base instance; panics if the model does not run so.
+    pub fn new(before: &[(&str, f64)], after: &[(&str, f64)]) -> Self {
+        let mut fmu =
+            Instance::<M>::new_with_memory_log("bytes", M::GUID, None, false).expect("instantiate");
+        let set = |fmu: &mut Instance<M>, values: &[(&str, f64)]| {
+            values
+                .iter()
+                .map(|(name, x)| fmu.set_real(&[vr::<M>(name)], &[*x]))
+                .collect::<Vec<_>>()
+        };
+        let mut ok = vec![fmu.setup_experiment(None, 0.0, None)];
+        ok.extend(set(&mut fmu, before));
+        ok.push(fmu.enter_initialization_mode());
+        ok.push(fmu.exit_initialization_mode());
+        ok.extend(set(&mut fmu, after));
         assert!(
             ok.iter().all(|s| *s == Status::Ok),
             "{ok:?} {:?}",
@@ -133,15 +135,9 @@ impl Base {
     }
 }
 
-impl Default for Base {
-    fn default() -> Self {
-        Base::new()
-    }
-}
-
-/// Value reference of the variable `name`.
-pub fn vr(name: &str) -> u32 {
-    <ValveFmu as Fmi2Model>::VARIABLES
+/// Value reference of the variable `name` of `M`.
+pub fn vr<M: Fmi2Model>(name: &str) -> u32 {
+    M::VARIABLES
         .iter()
         .find(|v| v.name == name)
         .unwrap_or_else(|| panic!("no variable {name}"))
@@ -168,7 +164,7 @@ pub enum Outcome {
 }
 
 /// Runs one input (see the module documentation); panics on a violated property.
-pub fn check(base: &mut Base, data: &[u8]) -> Outcome {
+pub fn check<M: Fmi2Model>(base: &mut Base<M>, data: &[u8]) -> Outcome {
     let (framing, body) = match data.split_first() {
         Some((f, body)) => (f % 4, body),
         None => (0, data),
@@ -221,10 +217,10 @@ pub fn check(base: &mut Base, data: &[u8]) -> Outcome {
 
 /// The checks of an accepted, restored state: readable values finite and in range, a step
 /// either fine or explained.
-fn check_accepted(fmu: &mut Fmu) {
+fn check_accepted<M: Fmi2Model>(fmu: &mut Instance<M>) {
     let state = fmu.machine_state();
     assert_ne!(state, MachineState::Fatal);
-    for v in <ValveFmu as Fmi2Model>::VARIABLES {
+    for v in M::VARIABLES {
         if v.ty != VarType::Real {
             continue;
         }
@@ -267,7 +263,7 @@ fn check_accepted(fmu: &mut Fmu) {
         );
         return;
     }
-    for v in <ValveFmu as Fmi2Model>::VARIABLES {
+    for v in M::VARIABLES {
         if v.ty == VarType::Real && v.causality == Causality::Output {
             let mut x = [0.0];
             let status = fmu.get_real(&[v.vr], &mut x);
@@ -280,4 +276,60 @@ fn check_accepted(fmu: &mut Fmu) {
             );
         }
     }
+}
+
+/// Declares the test `random_state_bytes_are_refused_or_restored_sanely` for the model type
+/// `$model` with a [`Base`] of `$before` and `$after`: `$cases` seeded inputs to [`check`],
+/// a quarter in each framing (random bytes; the genuine payload with bits flipped, inside a
+/// genuine header; edits with and without the checksum fixed). Some must be accepted and
+/// some refused. The including crate has the modules `state_bytes_check` and `prng`
+/// (`tests/common/reliability/`).
+#[allow(unused_macros)]
+macro_rules! state_bytes_suite {
+    ($model:ty, $before:expr, $after:expr, $cases:expr) => {
+        #[test]
+        fn random_state_bytes_are_refused_or_restored_sanely() {
+            let mut base = state_bytes_check::Base::<$model>::new($before, $after);
+            let (mut accepted, mut refused) = (0u64, 0u64);
+            for seed in 0..$cases {
+                let mut rng = prng::Rng::new(seed);
+                let framing = rng.below(4) as u8;
+                let body = match framing {
+                    0 => {
+                        let n = rng.below(200) as usize;
+                        rng.bytes(n)
+                    }
+                    1 => {
+                        let mut p = base.model_bytes.clone();
+                        for _ in 0..1 + rng.below(4) {
+                            let i = rng.below(p.len() as u64) as usize;
+                            p[i] ^= 1 << rng.below(8);
+                        }
+                        p
+                    }
+                    _ => {
+                        let n = 3 * (1 + rng.below(4) as usize);
+                        rng.bytes(n)
+                    }
+                };
+                let data = [&[framing][..], &body].concat();
+                let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    state_bytes_check::check(&mut base, &data)
+                }));
+                match outcome {
+                    Ok(state_bytes_check::Outcome::Accepted) => accepted += 1,
+                    Ok(state_bytes_check::Outcome::Refused(_)) => refused += 1,
+                    Err(_) => panic!("seed {seed} (framing {framing}) fails (message above)"),
+                }
+            }
+            println!(
+                "{} state byte strings: {accepted} accepted and stepped, {refused} refused",
+                $cases
+            );
+            assert!(
+                accepted > 0 && refused > 0,
+                "{accepted} accepted, {refused} refused"
+            );
+        }
+    };
 }
