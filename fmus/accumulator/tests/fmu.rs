@@ -61,17 +61,8 @@ fn subject() -> Subject<'static> {
 
 me_suite!();
 
-// Random Co-Simulation call programs through the safe Rust API, every property of
-// `tests/common/reliability/api_ops.rs` checked after every call.
-sequence_suite!(
-    hybrid_model::Simulation<accumulator::model::Node, 1>,
-    api_ops::Depth {
-        steps_ok: 5_000,
-        steps_discarded: 20,
-        replays: 1_000,
-        round_trips: 1_000,
-    }
-);
+// Random Co-Simulation call programs (`tests/common/reliability/api_ops.rs`).
+sequence_suite!(hybrid_model::Simulation<accumulator::model::Node, 1>);
 
 // Arbitrary bytes into fmi2DeSerializeFMUstate of a Co-Simulation instance in the middle of a
 // run, in the four framings of `tests/common/reliability/state_bytes_check.rs`.

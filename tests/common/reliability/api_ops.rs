@@ -150,6 +150,17 @@ pub struct Depth {
     pub round_trips: u64,
 }
 
+impl Depth {
+    /// What 1000 programs reach on every FMU of the workspace (the valve, whose steps are
+    /// longer, reaches more).
+    pub const ANY: Depth = Depth {
+        steps_ok: 5_000,
+        steps_discarded: 20,
+        replays: 1_000,
+        round_trips: 1_000,
+    };
+}
+
 /// Runs the programs `program(seed)` for `seeds` on `M` (panicking with the seed that
 /// violates a property), prints the summary, and checks that every state but fatal was
 /// visited and, for `programs >= fast`, that the run reached `depth`.
@@ -195,12 +206,16 @@ pub fn check_random_programs<M: Fmi2Model>(
     total
 }
 
-/// Declares the test `random_api_sequences_keep_every_property` for the model type `$model`:
+/// Declares the test `random_api_sequences_keep_every_property` for the model type `$model`
+/// (by default to reach [`Depth::ANY`]):
 /// 1000 seeded programs (`prng::program`; `FMU_SEQUENCES=<programs>` and
-/// `FMU_SEQUENCES_SEED=<first seed>` for a long run), which must reach `$depth`. The
+/// `FMU_SEQUENCES_SEED=<first seed>` for a long run). The
 /// including crate has the modules `api_ops` and `prng` (`tests/common/reliability/`).
 #[allow(unused_macros)]
 macro_rules! sequence_suite {
+    ($model:ty) => {
+        sequence_suite!($model, api_ops::Depth::ANY);
+    };
     ($model:ty, $depth:expr) => {
         #[test]
         fn random_api_sequences_keep_every_property() {
@@ -1013,71 +1028,83 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
         }
     }
 
-    fn set_integer(&mut self) {
-        let vr = self.pick_vr();
-        let x = self.int_value();
-        let v = find::<M>(VarType::Integer, vr);
+    /// `fmi2Set<type>` of one variable `vr` of base type `ty` to `x`; refused unless settable
+    /// now and `fits` its range.
+    fn set_one<T: Copy + std::fmt::Display>(
+        &mut self,
+        f: Func,
+        ty: VarType,
+        (vr, x): (u32, T),
+        fits: impl Fn(&VarInfo) -> bool,
+        set: impl FnOnce(&mut Instance<M>, u32, T) -> Status,
+    ) {
         let state = self.inst.machine_state();
-        let refused = v.is_none_or(|v| {
-            !(settable(v, state) && f64::from(x) >= v.min && f64::from(x) <= v.max)
+        let refused = find::<M>(ty, vr).is_none_or(|v| !(settable(v, state) && fits(v)));
+        self.same(f, format!("{}(vr {vr} = {x})", f.c_name()), refused, |i| {
+            set(i, vr, x)
         });
-        self.same(
-            Func::SetInteger,
-            format!("fmi2SetInteger(vr {vr} = {x})"),
-            refused,
-            |i| i.set_integer(&[vr], &[x]),
-        );
+    }
+
+    /// `fmi2Get<type>` of one variable picked of base type `ty`; the variable and its value if
+    /// the call succeeded.
+    fn get_one<T: Copy + Default>(
+        &mut self,
+        f: Func,
+        ty: VarType,
+        get: impl FnOnce(&mut Instance<M>, u32, &mut T) -> Status,
+    ) -> Option<(&'static VarInfo, T)> {
+        let vr = self.pick_vr();
+        let state = self.inst.machine_state();
+        let v = find::<M>(ty, vr);
+        let refused = v.is_none_or(|v| !readable(v, state));
+        let mut x = T::default();
+        let status = self.same(f, format!("{}(vr {vr})", f.c_name()), refused, |i| {
+            get(i, vr, &mut x)
+        });
+        v.filter(|_| status == Status::Ok).map(|v| (v, x))
+    }
+
+    fn set_integer(&mut self) {
+        let arg = (self.pick_vr(), self.int_value());
+        let fits = |v: &VarInfo| f64::from(arg.1) >= v.min && f64::from(arg.1) <= v.max;
+        self.set_one(Func::SetInteger, VarType::Integer, arg, fits, |i, vr, x| {
+            i.set_integer(&[vr], &[x])
+        });
     }
 
     fn get_integer(&mut self) {
-        let vr = self.pick_vr();
-        let state = self.inst.machine_state();
-        let refused = find::<M>(VarType::Integer, vr).is_none_or(|v| !readable(v, state));
-        let mut x = [0];
-        let status = self.same(
-            Func::GetInteger,
-            format!("fmi2GetInteger(vr {vr})"),
-            refused,
-            |i| i.get_integer(&[vr], &mut x),
-        );
-        if status == Status::Ok
-            && let Some(v) = find::<M>(VarType::Integer, vr)
-            && !(f64::from(x[0]) >= v.min && f64::from(x[0]) <= v.max)
+        let read = self.get_one(Func::GetInteger, VarType::Integer, |i, vr, x: &mut i32| {
+            i.get_integer(&[vr], std::slice::from_mut(x))
+        });
+        if let Some((v, x)) = read
+            && !(f64::from(x) >= v.min && f64::from(x) <= v.max)
         {
             self.violated(&format!(
-                "{} = {} is outside [{}, {}]",
-                v.name, x[0], v.min, v.max
+                "{} = {x} is outside [{}, {}]",
+                v.name, v.min, v.max
             ));
         }
     }
 
     fn set_boolean(&mut self) {
-        let vr = self.pick_vr();
-        let x = self.src.bool();
-        let state = self.inst.machine_state();
-        let refused = find::<M>(VarType::Boolean, vr).is_none_or(|v| !settable(v, state));
-        self.same(
+        let arg = (self.pick_vr(), self.src.bool());
+        self.set_one(
             Func::SetBoolean,
-            format!("fmi2SetBoolean(vr {vr} = {x})"),
-            refused,
-            |i| i.set_boolean(&[vr], &[x]),
+            VarType::Boolean,
+            arg,
+            |_| true,
+            |i, vr, x| i.set_boolean(&[vr], &[x]),
         );
     }
 
     fn get_boolean(&mut self) {
-        let vr = self.pick_vr();
-        let state = self.inst.machine_state();
-        let refused = find::<M>(VarType::Boolean, vr).is_none_or(|v| !readable(v, state));
-        let mut x = [false];
-        self.same(
-            Func::GetBoolean,
-            format!("fmi2GetBoolean(vr {vr})"),
-            refused,
-            |i| i.get_boolean(&[vr], &mut x),
-        );
+        self.get_one(Func::GetBoolean, VarType::Boolean, |i, vr, x: &mut bool| {
+            i.get_boolean(&[vr], std::slice::from_mut(x))
+        });
     }
 
-    /// The valve has no String variables: any value reference is refused, none is fine.
+    /// No FMU of the workspace has String variables: any value reference is refused, none is
+    /// fine.
     fn strings(&mut self) {
         let n = self.src.u8() as usize % 2;
         let vrs: Vec<u32> = (0..n).map(|_| self.pick_vr()).collect();
