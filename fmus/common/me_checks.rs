@@ -288,42 +288,41 @@ impl<'a> Me<'a> {
         unsafe { (self.fmu.fmi2SetContinuousStates)(self.c, x.as_ptr(), x.len()) }
     }
 
+    /// `n` values of the array getter `get` named `what` (panics unless OK).
+    fn array(
+        &self,
+        what: &str,
+        n: usize,
+        get: <sys::fmi2GetDerivativesTYPE as fmi2_cs::testing::FnOf>::F,
+    ) -> Vec<f64> {
+        let mut v = vec![f64::NAN; n];
+        // SAFETY: a live instance, `n` writable values.
+        let st = unsafe { get(self.c, v.as_mut_ptr(), n) };
+        assert_eq!(st, OK, "{what}: {}", self.log());
+        v
+    }
+
     /// `fmi2GetContinuousStates` (panics unless OK).
     pub fn x(&self) -> Vec<f64> {
-        let mut x = vec![f64::NAN; self.nx];
-        // SAFETY: a live instance, `nx` writable values.
-        let st = unsafe { (self.fmu.fmi2GetContinuousStates)(self.c, x.as_mut_ptr(), self.nx) };
-        assert_eq!(st, OK, "fmi2GetContinuousStates: {}", self.log());
-        x
+        let get = self.fmu.fmi2GetContinuousStates;
+        self.array("fmi2GetContinuousStates", self.nx, get)
     }
 
     /// `fmi2GetDerivatives` (panics unless OK).
     pub fn dx(&self) -> Vec<f64> {
-        let mut d = vec![f64::NAN; self.nx];
-        // SAFETY: a live instance, `nx` writable values.
-        let st = unsafe { (self.fmu.fmi2GetDerivatives)(self.c, d.as_mut_ptr(), self.nx) };
-        assert_eq!(st, OK, "fmi2GetDerivatives: {}", self.log());
-        d
+        self.array("fmi2GetDerivatives", self.nx, self.fmu.fmi2GetDerivatives)
     }
 
     /// `fmi2GetEventIndicators` (panics unless OK).
     pub fn z(&self) -> Vec<f64> {
-        let mut z = vec![f64::NAN; self.nz];
-        // SAFETY: a live instance, `nz` writable values.
-        let st = unsafe { (self.fmu.fmi2GetEventIndicators)(self.c, z.as_mut_ptr(), self.nz) };
-        assert_eq!(st, OK, "fmi2GetEventIndicators: {}", self.log());
-        z
+        let get = self.fmu.fmi2GetEventIndicators;
+        self.array("fmi2GetEventIndicators", self.nz, get)
     }
 
     /// `fmi2GetNominalsOfContinuousStates` (panics unless OK).
     pub fn nominals(&self) -> Vec<f64> {
-        let mut n = vec![f64::NAN; self.nx];
-        // SAFETY: a live instance, `nx` writable values.
-        let st = unsafe {
-            (self.fmu.fmi2GetNominalsOfContinuousStates)(self.c, n.as_mut_ptr(), self.nx)
-        };
-        assert_eq!(st, OK, "fmi2GetNominalsOfContinuousStates: {}", self.log());
-        n
+        let get = self.fmu.fmi2GetNominalsOfContinuousStates;
+        self.array("fmi2GetNominalsOfContinuousStates", self.nx, get)
     }
 
     /// `fmi2SetReal` of one variable.

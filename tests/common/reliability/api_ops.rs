@@ -521,6 +521,25 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
         self.call(f, desc, refused, Next::Same, body)
     }
 
+    /// [`Self::same`] for a call that returns a value on success: the status and the value.
+    fn same_with<T>(
+        &mut self,
+        f: Func,
+        desc: String,
+        refused: bool,
+        body: impl FnOnce(&mut Instance<M>) -> Result<T, Status>,
+    ) -> (Status, Option<T>) {
+        let mut got = None;
+        let status = self.same(f, desc, refused, |i| match body(i) {
+            Ok(x) => {
+                got = Some(x);
+                Status::Ok
+            }
+            Err(e) => e,
+        });
+        (status, got)
+    }
+
     /// Runs one API call `body` of function `f` with all per-call checks. `refused`: the
     /// arguments are such that the layer must refuse them. Returns the status.
     fn call(
@@ -1203,19 +1222,9 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
     }
 
     fn get_state(&mut self) {
-        let mut got = None;
-        self.same(
-            Func::GetState,
-            "fmi2GetFMUstate".into(),
-            false,
-            |i| match i.get_fmu_state() {
-                Ok(s) => {
-                    got = Some(s);
-                    Status::Ok
-                }
-                Err(e) => e,
-            },
-        );
+        let (_, got) = self.same_with(Func::GetState, "fmi2GetFMUstate".into(), false, |i| {
+            i.get_fmu_state()
+        });
         if let Some(s) = got {
             self.keep(s);
         }
@@ -1256,34 +1265,20 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
         }
         let k = self.src.u8() as usize % self.saved.len();
         let s = self.saved[k].clone();
-        let mut bytes = Vec::new();
-        let status = self.same(
+        let (_, bytes) = self.same_with(
             Func::Serialize,
             format!("fmi2SerializeFMUstate(#{k})"),
             false,
-            |i| match i.serialize_fmu_state(&s) {
-                Ok(b) => {
-                    bytes = b;
-                    Status::Ok
-                }
-                Err(e) => e,
-            },
+            |i| i.serialize_fmu_state(&s),
         );
-        if status != Status::Ok {
+        let Some(bytes) = bytes else {
             return;
-        }
-        let mut back = None;
-        let status = self.same(
+        };
+        let (status, back) = self.same_with(
             Func::Deserialize,
             format!("fmi2DeSerializeFMUstate({} genuine bytes)", bytes.len()),
             false,
-            |i| match i.deserialize_fmu_state(&bytes) {
-                Ok(s) => {
-                    back = Some(s);
-                    Status::Ok
-                }
-                Err(e) => e,
-            },
+            |i| i.deserialize_fmu_state(&bytes),
         );
         let Some(back) = back else {
             let log = self.inst.take_log();
@@ -1336,18 +1331,11 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
     fn deserialize_raw(&mut self) {
         let n = self.src.u8() as usize;
         let bytes = self.src.bytes(n).to_vec();
-        let mut got = None;
-        let status = self.same(
+        let (status, got) = self.same_with(
             Func::Deserialize,
             format!("fmi2DeSerializeFMUstate({} program bytes)", bytes.len()),
             false,
-            |i| match i.deserialize_fmu_state(&bytes) {
-                Ok(s) => {
-                    got = Some(s);
-                    Status::Ok
-                }
-                Err(e) => e,
-            },
+            |i| i.deserialize_fmu_state(&bytes),
         );
         if let Some(s) = got {
             self.keep(s);
