@@ -33,6 +33,8 @@ use std::fmt::Write as _;
 use std::ptr::{null, null_mut};
 use std::rc::Rc;
 
+// The layer's machine states, named as the standard names them.
+use fmi2_cs::MachineState as St;
 use fmi2_cs::Status;
 use fmi2_cs::sys;
 use reliability::c_fmu::{
@@ -40,17 +42,7 @@ use reliability::c_fmu::{
 };
 use reliability::reference::{self, P_U0};
 
-/// The reachable states, in the order of the table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum St {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-}
-
+/// The reachable states of Co-Simulation, in the order of the table.
 const STATES: [St; 6] = [
     St::Instantiated,
     St::InitializationMode,
@@ -59,19 +51,6 @@ const STATES: [St; 6] = [
     St::Terminated,
     St::Error,
 ];
-
-impl St {
-    fn name(self) -> &'static str {
-        match self {
-            St::Instantiated => "instantiated",
-            St::InitializationMode => "initializationMode",
-            St::StepComplete => "stepComplete",
-            St::StepFailed => "stepFailed",
-            St::Terminated => "terminated",
-            St::Error => "error",
-        }
-    }
-}
 
 /// An instance driven into a state, with states saved on the way for the consistency check.
 struct Cell {

@@ -438,16 +438,6 @@ enum Next {
     Step,
 }
 
-fn status_index(s: Status) -> usize {
-    match s {
-        Status::Ok => 0,
-        Status::Warning => 1,
-        Status::Discard => 2,
-        Status::Error => 3,
-        Status::Fatal => 4,
-    }
-}
-
 fn state_index(s: MachineState) -> usize {
     MachineState::ALL.iter().position(|x| *x == s).unwrap_or(0)
 }
@@ -575,7 +565,8 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
             .expect("pushed above")
             .push_str(&format!(" -> {status} ({took:?})"));
         self.summary.calls += 1;
-        self.summary.by_status[status_index(status)] += 1;
+        // The variants are in the order of `by_status`.
+        self.summary.by_status[status as usize] += 1;
         self.summary.by_state[state_index(before)] += 1;
         self.summary.max_call = self.summary.max_call.max(took);
 
