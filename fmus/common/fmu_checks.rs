@@ -6,12 +6,11 @@
 //! [`Subject`].
 #![allow(dead_code)]
 
-use std::ffi::CString;
 use std::path::PathBuf;
 use std::process::Command;
 
 use fmi2_cs::sys;
-use fmi2_cs::testing::{FUNCTIONS, LoadedFmu, Recorder, callbacks, exported_symbols};
+use fmi2_cs::testing::{FUNCTIONS, LoadedFmu, Recorder, exported_symbols, instantiate};
 use hybrid_model::{Causality, VarInfo, VarType};
 
 /// Declares the checks every rig FMU runs as `#[test]` functions of the including test crate:
@@ -136,21 +135,8 @@ impl<'a> Instance<'a> {
     /// `fmi2Instantiate` with `guid`; if it returned NULL, the messages the FMU logged.
     pub fn new(fmu: &'a LoadedFmu, guid: &str) -> Result<Self, Vec<String>> {
         let rec = Box::new(Recorder::default());
-        let cb = callbacks(Some(&rec));
-        let name = CString::new("rig-test").unwrap();
-        let guid = CString::new(guid).unwrap();
-        // SAFETY: valid strings and callbacks that outlive the instance (kept in the struct).
-        let c = unsafe {
-            (fmu.fmi2Instantiate)(
-                name.as_ptr(),
-                sys::fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &*cb,
-                0,
-                0,
-            )
-        };
+        let co_simulation = sys::fmi2Type_fmi2CoSimulation;
+        let (c, cb) = instantiate(fmu, "rig-test", co_simulation, guid, &rec, false);
         if c.is_null() {
             return Err(rec.all().into_iter().map(|r| r.message).collect());
         }

@@ -63,12 +63,12 @@ macro_rules! me_suite {
 }
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::ffi::{CString, c_char};
+use std::ffi::c_char;
 use std::ptr::{null, null_mut};
 
 use fmi2_build::{Causality, Initial, ModelDescription, VarType, Variability, Variable};
 use fmi2_cs::sys;
-use fmi2_cs::testing::{LoadedFmu, Recorder, callbacks};
+use fmi2_cs::testing::{LoadedFmu, Recorder, instantiate};
 
 /// `fmi2OK`.
 pub const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
@@ -155,13 +155,7 @@ impl<'a> Me<'a> {
     /// An instance of type `ty`; `None` if `fmi2Instantiate` returned NULL.
     pub fn of_type(s: &Subject<'a>, ty: sys::fmi2Type) -> Option<Self> {
         let rec = Box::new(Recorder::default());
-        let cb = callbacks(Some(&rec));
-        let name = CString::new("me-test").unwrap();
-        let guid = CString::new(s.md.guid.as_str()).unwrap();
-        // SAFETY: valid strings and callbacks that outlive the instance (kept in the struct).
-        let c = unsafe {
-            (s.fmu.fmi2Instantiate)(name.as_ptr(), ty, guid.as_ptr(), null(), &*cb, 0, 1)
-        };
+        let (c, cb) = instantiate(s.fmu, "me-test", ty, &s.md.guid, &rec, true);
         (!c.is_null()).then(|| Me {
             fmu: s.fmu,
             c,

@@ -10,7 +10,9 @@ use std::ptr::null_mut;
 use std::sync::OnceLock;
 
 pub use fmi2_cs::sys;
-pub use fmi2_cs::testing::{LoadedFmu, Recorder, callbacks};
+// Not every test binary uses every helper.
+#[allow(unused_imports)]
+pub use fmi2_cs::testing::{LoadedFmu, Recorder, callbacks, instantiate};
 
 /// `fmi2OK` and friends, as the C API returns them.
 pub const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
@@ -101,21 +103,14 @@ impl Instance {
     /// An instance with an arbitrary GUID; `Err` holds the recorder if instantiation failed.
     pub fn with_guid(name: &str, guid: &str) -> Result<Self, Box<Recorder>> {
         let rec = Box::new(Recorder::default());
-        let cb = callbacks(Some(&rec));
-        let name = CString::new(name).unwrap();
-        let guid = CString::new(guid).unwrap();
-        // SAFETY: valid strings and callbacks that outlive the instance.
-        let c = unsafe {
-            (fmu().fmi2Instantiate)(
-                name.as_ptr(),
-                sys::fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &*cb,
-                0,
-                1,
-            )
-        };
+        let (c, cb) = instantiate(
+            fmu(),
+            name,
+            sys::fmi2Type_fmi2CoSimulation,
+            guid,
+            &rec,
+            true,
+        );
         if c.is_null() {
             Err(rec)
         } else {

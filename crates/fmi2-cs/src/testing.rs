@@ -13,7 +13,7 @@
 //! argument, which the recorder checks (anything else is recorded as a violation).
 #![allow(non_snake_case)]
 
-use std::ffi::{CStr, c_char, c_void};
+use std::ffi::{CStr, CString, c_char, c_void};
 use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -169,6 +169,35 @@ pub fn callbacks(rec: Option<&Recorder>) -> Box<sys::fmi2CallbackFunctions> {
             r as *const Recorder as *mut c_void
         }),
     })
+}
+
+/// A component of `fmu` from `fmi2Instantiate(name, ty, guid)` without resources, not visible,
+/// with the callbacks of [`callbacks`] logging into `rec` (which must outlive it, as must the
+/// returned callbacks); NULL if `fmi2Instantiate` refused.
+pub fn instantiate(
+    fmu: &LoadedFmu,
+    name: &str,
+    ty: sys::fmi2Type,
+    guid: &str,
+    rec: &Recorder,
+    logging_on: bool,
+) -> (sys::fmi2Component, Box<sys::fmi2CallbackFunctions>) {
+    let cb = callbacks(Some(rec));
+    let name = CString::new(name).expect("a name without NUL");
+    let guid = CString::new(guid).expect("a GUID without NUL");
+    // SAFETY: valid strings, and callbacks that the caller keeps alive with the instance.
+    let c = unsafe {
+        (fmu.fmi2Instantiate)(
+            name.as_ptr(),
+            ty,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &*cb,
+            0,
+            i32::from(logging_on),
+        )
+    };
+    (c, cb)
 }
 
 macro_rules! fmu_functions {

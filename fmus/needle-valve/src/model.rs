@@ -246,8 +246,10 @@ impl HybridModel<0> for NeedleValve {
     ) -> bool {
         let mut jac = hybrid_model::Jacobian::default();
         self.jacobian(at, &mut jac);
-        let mut q = hybrid_model::OutputPartials::default();
-        q.du = jac.dq_du[Q_VOL];
+        let q = hybrid_model::OutputPartials {
+            du: jac.dq_du[Q_VOL],
+            ..Default::default()
+        };
         emit(vr::q, &q);
         let mut a = hybrid_model::OutputPartials::default();
         a.du[2] = self.area_rate(at.u[2], 1.0);
