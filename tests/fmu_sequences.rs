@@ -31,6 +31,7 @@ sequence_suite!(
         round_trips: 1_000,
     }
 );
+sequence_suite!(model_exchange ValveFmu);
 
 /// Every committed fuzzer case (tests/cases/api_sequence/*.bin) still keeps every property.
 #[test]

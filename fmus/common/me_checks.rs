@@ -27,18 +27,18 @@
 //! * [`corrupted_state_bytes_are_refused_or_restored_sanely`] checks that seeded corruptions of such a
 //!   state (most with the checksum fixed, so that they reach the model's payload) are refused
 //!   with a message and no change, or restore to finite values;
-//! * [`random_call_sequences_follow_the_state_machine`] runs seeded random sequences of legal
-//!   and illegal Model Exchange calls, each status against the state machine of FMI 2.0 section
-//!   3.2.3 (as the layer's `machine.rs` documents it), recovery by `fmi2Reset` checked
-//!   against the reference run;
+//! * random call sequences of Model Exchange, legal and illegal, each status against the
+//!   state machine of FMI 2.0 section 3.2.3, are the programs of
+//!   `tests/common/reliability/api_ops.rs`, which every FMU's tests run in both interface
+//!   types;
 //! * [`initialization_mode_gives_the_initial_values`] checks that states, derivatives, event indicators
 //!   and outputs read in initializationMode are those that initialization then fixes.
 #![allow(dead_code)]
 
 /// Declares the suite's checks as `#[test]` functions of the including test crate, each on the
 /// `subject()` that the crate defines (its FMU and operating points): the declared structure,
-/// directional derivatives, serialized states, bad calls, 1000 random call sequences, the
-/// values of initialization mode and 2000 corrupted state payloads.
+/// directional derivatives, serialized states, bad calls, the values of initialization mode
+/// and 2000 corrupted state payloads.
 #[allow(unused_macros)]
 macro_rules! me_suite {
     () => {
@@ -47,7 +47,6 @@ macro_rules! me_suite {
             directional_derivatives_match_central_differences(),
             serialized_states_round_trip_in_continuous_time_mode(),
             bad_calls_are_refused_and_the_instance_recovers(),
-            random_call_sequences_follow_the_state_machine(1000),
             initialization_mode_gives_the_initial_values(),
             corrupted_state_bytes_are_refused_or_restored_sanely(2000),
         );
@@ -1217,103 +1216,6 @@ pub fn bad_calls_are_refused_and_the_instance_recovers(s: &Subject<'_>) {
     }
 }
 
-/// The Model Exchange states a sequence can reach (`fatal` is not reachable by calls).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum St {
-    Instantiated,
-    InitializationMode,
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-    Error,
-}
-
-/// The calls of the random sequences.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Op {
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    NewDiscreteStates,
-    EnterContinuousTimeMode,
-    EnterEventMode,
-    CompletedIntegratorStep,
-    SetTime,
-    SetContinuousStates,
-    GetDerivatives,
-    GetEventIndicators,
-    GetContinuousStates,
-    GetNominals,
-    Terminate,
-    Reset,
-    SetInput,
-    SetFixedParameter,
-    DoStep,
-    StateRoundTrip,
-    SerializedRoundTrip,
-    DirectionalDerivative,
-}
-
-const OPS: [Op; 21] = [
-    Op::SetupExperiment,
-    Op::EnterInitializationMode,
-    Op::ExitInitializationMode,
-    Op::NewDiscreteStates,
-    Op::EnterContinuousTimeMode,
-    Op::EnterEventMode,
-    Op::CompletedIntegratorStep,
-    Op::SetTime,
-    Op::SetContinuousStates,
-    Op::GetDerivatives,
-    Op::GetEventIndicators,
-    Op::GetContinuousStates,
-    Op::GetNominals,
-    Op::Terminate,
-    Op::Reset,
-    Op::SetInput,
-    Op::SetFixedParameter,
-    Op::DoStep,
-    Op::StateRoundTrip,
-    Op::SerializedRoundTrip,
-    Op::DirectionalDerivative,
-];
-
-impl Op {
-    /// The states in which the call is allowed (FMI 2.0 section 3.2.3, with the layer's
-    /// documented choices), and the state it leads to from there.
-    fn rule(self, st: St) -> Option<St> {
-        use St::*;
-        let stay = Some(st);
-        match (self, st) {
-            (Op::SetupExperiment, Instantiated) => stay,
-            (Op::EnterInitializationMode, Instantiated) => Some(InitializationMode),
-            (Op::ExitInitializationMode, InitializationMode) => Some(EventMode),
-            (Op::NewDiscreteStates, EventMode) => stay,
-            (Op::EnterContinuousTimeMode, EventMode) => Some(ContinuousTimeMode),
-            (Op::EnterEventMode, EventMode | ContinuousTimeMode) => Some(EventMode),
-            (Op::CompletedIntegratorStep, ContinuousTimeMode) => stay,
-            (Op::SetTime, EventMode | ContinuousTimeMode) => stay,
-            (Op::SetContinuousStates, ContinuousTimeMode) => stay,
-            (
-                Op::GetDerivatives | Op::GetEventIndicators | Op::GetContinuousStates,
-                InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error,
-            ) => stay,
-            (Op::GetNominals | Op::StateRoundTrip | Op::SerializedRoundTrip, _) => stay,
-            (Op::Terminate, EventMode | ContinuousTimeMode) => Some(Terminated),
-            (Op::Reset, _) => Some(Instantiated),
-            (Op::SetInput, Instantiated | InitializationMode | EventMode | ContinuousTimeMode) => {
-                stay
-            }
-            (Op::SetFixedParameter, Instantiated | InitializationMode) => stay,
-            (
-                Op::DirectionalDerivative,
-                InitializationMode | EventMode | ContinuousTimeMode | Terminated,
-            ) => stay,
-            _ => None,
-        }
-    }
-}
-
 /// xorshift64*: a small seeded generator, enough to pick calls.
 struct Rng(u64);
 
@@ -1324,182 +1226,6 @@ impl Rng {
         self.0 ^= self.0 >> 27;
         (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 33) as usize % n
     }
-}
-
-/// See the module documentation: `programs` sequences of 80 calls each.
-pub fn random_call_sequences_follow_the_state_machine(s: &Subject<'_>, programs: u64) {
-    let md = s.md;
-    let r = roles(md);
-    let input = r.inputs[0].1.vr;
-    let der0 = r.derivatives[0].1.vr;
-    let state0 = r.states[0].1.vr;
-    let fixed = md
-        .variables
-        .iter()
-        .find(|v| {
-            v.causality == Causality::Parameter
-                && v.variability == Variability::Fixed
-                && v.ty == VarType::Real
-        })
-        .expect("a fixed Real parameter")
-        .vr;
-    let reference = reference_run(s);
-    let mut visited = BTreeSet::new();
-    let mut refused = 0usize;
-    for seed in 0..programs {
-        let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (seed + 1).wrapping_mul(0xD1B5_4A32_D192_ED03));
-        let me = Me::new(s);
-        let starts = |me: &Me<'_>| {
-            for (name, value) in &s.points[0].starts {
-                me.start(md, name, *value);
-            }
-        };
-        starts(&me);
-        let mut st = St::Instantiated;
-        let mut t = 0.0;
-        let mut trace = Vec::new();
-        for _ in 0..80 {
-            // Mostly a legal call (so that the sequences get deep), else any call.
-            let legal: Vec<Op> = OPS
-                .iter()
-                .copied()
-                .filter(|o| o.rule(st).is_some())
-                .collect();
-            let op = if rng.below(8) == 0 {
-                OPS[rng.below(OPS.len())]
-            } else {
-                legal[rng.below(legal.len())]
-            };
-            trace.push(format!("{op:?} in {st:?}"));
-            let expected = op.rule(st);
-            let status = match op {
-                Op::SetupExperiment => unsafe {
-                    // SAFETY: a live instance.
-                    (me.fmu.fmi2SetupExperiment)(me.c, 0, 0.0, 0.0, 0, 0.0)
-                },
-                Op::EnterInitializationMode => unsafe {
-                    // SAFETY: a live instance.
-                    (me.fmu.fmi2EnterInitializationMode)(me.c)
-                },
-                Op::ExitInitializationMode => me.exit(),
-                Op::NewDiscreteStates => me.new_discrete_states().0,
-                Op::EnterContinuousTimeMode => me.enter_ct(),
-                Op::EnterEventMode => me.enter_event(),
-                Op::CompletedIntegratorStep => me.completed(),
-                Op::SetTime => {
-                    let st = me.set_time(t + 1e-7);
-                    if st == OK {
-                        t += 1e-7;
-                    }
-                    st
-                }
-                // The current states back in continuousTimeMode; elsewhere the call is refused
-                // whatever it sends.
-                Op::SetContinuousStates => match st {
-                    St::ContinuousTimeMode => me.set_x(&me.x()),
-                    _ => me.set_x(&me.nominals()),
-                },
-                Op::GetDerivatives | Op::GetEventIndicators | Op::GetContinuousStates => {
-                    let n = if op == Op::GetEventIndicators {
-                        me.nz
-                    } else {
-                        me.nx
-                    };
-                    let mut v = vec![f64::NAN; n];
-                    // SAFETY: a live instance, n writable values.
-                    let st = unsafe {
-                        match op {
-                            Op::GetDerivatives => {
-                                (me.fmu.fmi2GetDerivatives)(me.c, v.as_mut_ptr(), n)
-                            }
-                            Op::GetEventIndicators => {
-                                (me.fmu.fmi2GetEventIndicators)(me.c, v.as_mut_ptr(), n)
-                            }
-                            _ => (me.fmu.fmi2GetContinuousStates)(me.c, v.as_mut_ptr(), n),
-                        }
-                    };
-                    if st == OK {
-                        assert!(v.iter().all(|x| x.is_finite()), "{op:?} gave {v:?}");
-                    }
-                    st
-                }
-                Op::GetNominals => {
-                    let n = me.nominals();
-                    assert!(n.iter().all(|x| x.is_finite() && *x > 0.0));
-                    OK
-                }
-                Op::Terminate => me.terminate(),
-                Op::Reset => {
-                    let r = me.reset();
-                    if r == OK {
-                        starts(&me);
-                        t = 0.0;
-                    }
-                    r
-                }
-                Op::SetInput => {
-                    let mut u = f64::NAN;
-                    // SAFETY: a live instance, one value.
-                    assert_eq!(unsafe { (me.fmu.fmi2GetReal)(me.c, &input, 1, &mut u) }, OK);
-                    me.set_real(input, u)
-                }
-                Op::SetFixedParameter => {
-                    let p = me.reals(&[fixed])[0];
-                    me.set_real(fixed, p)
-                }
-                // SAFETY: a live instance.
-                Op::DoStep => unsafe { (me.fmu.fmi2DoStep)(me.c, t, 1e-6, 1) },
-                Op::StateRoundTrip => {
-                    let saved = me.get_state();
-                    let r = me.set_state(saved);
-                    me.free_state(saved);
-                    r
-                }
-                Op::SerializedRoundTrip => {
-                    let saved = me.get_state();
-                    let bytes = me.serialize(saved);
-                    me.free_state(saved);
-                    let (r, restored) = me.deserialize(&bytes);
-                    assert_eq!(r, OK, "{}", me.log());
-                    let r = me.set_state(restored);
-                    me.free_state(restored);
-                    r
-                }
-                Op::DirectionalDerivative => me.directional(&[der0], state0, 1.0).0,
-            };
-            let records = me.rec.take();
-            match expected {
-                Some(next) => {
-                    assert_eq!(
-                        status,
-                        OK,
-                        "seed {seed}: {op:?} in {st:?} refused: {records:?}\n{}",
-                        trace.join("\n")
-                    );
-                    st = next;
-                }
-                None => {
-                    assert_eq!(
-                        status,
-                        ERROR,
-                        "seed {seed}: {op:?} in {st:?} not refused\n{}",
-                        trace.join("\n")
-                    );
-                    assert!(
-                        records.iter().any(|r| r.status == ERROR),
-                        "seed {seed}: {op:?} in {st:?}: no error message"
-                    );
-                    refused += 1;
-                    st = St::Error;
-                }
-            }
-            visited.insert(format!("{st:?}"));
-            assert!(me.rec.violations().is_empty(), "{:?}", me.rec.violations());
-        }
-        assert_reset_reproduces(s, &me, &reference, &format!("seed {seed}"));
-    }
-    println!("{programs} programs: {refused} calls refused, states visited {visited:?}");
-    assert_eq!(visited.len(), 6, "some state never reached: {visited:?}");
 }
 
 /// In initializationMode, `fmi2GetContinuousStates`, `fmi2GetDerivatives`,

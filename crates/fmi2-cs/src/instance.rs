@@ -672,6 +672,14 @@ impl<M: Fmi2Model> Instance<M> {
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
             let info = self.readable(name, VarType::Real, vr)?;
             *out = match self.model.get_real(vr) {
+                // A value the equations overflowed to (e.g. from states an importer set far
+                // outside the model's range) is not handed out as a result.
+                Ok(v) if !v.is_finite() => {
+                    return self.fail(
+                        name,
+                        format_args!("{} = {v} is not a finite number", info.name),
+                    );
+                }
                 Ok(v) => v,
                 Err(e) => {
                     return self.fail(name, format_args!("{} cannot be read: {e}", info.name));

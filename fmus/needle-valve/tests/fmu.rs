@@ -11,6 +11,7 @@ mod fmu_checks;
 #[path = "../../common/me_checks.rs"]
 mod me_checks;
 #[macro_use]
+#[allow(dead_code)]
 #[path = "../../../tests/common/reliability/api_ops.rs"]
 mod api_ops;
 #[allow(dead_code)]
@@ -57,8 +58,10 @@ fn subject() -> Subject<'static> {
 
 me_suite!();
 
-// Random Co-Simulation call programs (`tests/common/reliability/api_ops.rs`).
+// Random call programs (`tests/common/reliability/api_ops.rs`), Co-Simulation and Model
+// Exchange.
 sequence_suite!(hybrid_model::Simulation<needle_valve::model::NeedleValve, 0>);
+sequence_suite!(model_exchange hybrid_model::Simulation<needle_valve::model::NeedleValve, 0>);
 
 // Arbitrary bytes into fmi2DeSerializeFMUstate of a Co-Simulation instance in the middle of a
 // run, in the four framings of `tests/common/reliability/state_bytes_check.rs`.

@@ -38,8 +38,8 @@ use std::collections::VecDeque;
 use std::time::{Duration, Instant};
 
 use fmi2_cs::{
-    Causality, Fmi2Model, FmuState, Instance, LogRecord, MachineState, Status, VarInfo, VarType,
-    Variability, sys,
+    Causality, Fmi2Model, FmuState, FmuType, Instance, LogRecord, MachineState, Status, VarInfo,
+    VarType, Variability, sys,
 };
 
 /// Bounds of a run.
@@ -73,7 +73,7 @@ pub struct Summary {
     /// Calls by returned status: OK, Warning, Discard, Error, Fatal.
     pub by_status: [u64; 5],
     /// Calls by the state they were made in (`MachineState::ALL` order).
-    pub by_state: [u64; 7],
+    pub by_state: [u64; 9],
     /// Successful `fmi2DoStep` calls.
     pub steps_ok: u64,
     /// Discarded `fmi2DoStep` calls.
@@ -94,7 +94,7 @@ impl Summary {
         for i in 0..5 {
             self.by_status[i] += other.by_status[i];
         }
-        for i in 0..7 {
+        for i in 0..9 {
             self.by_state[i] += other.by_state[i];
         }
         self.steps_ok += other.steps_ok;
@@ -128,7 +128,14 @@ impl std::fmt::Display for Summary {
 
 /// Runs the program `data` (see the module documentation); panics on a violated property.
 pub fn run<M: Fmi2Model>(data: &[u8], limits: &Limits) -> Summary {
-    let mut r = Runner::<M>::new(data, limits.clone());
+    run_as::<M>(FmuType::CoSimulation, data, limits)
+}
+
+/// [`run`] on an instance of type `ty`: in Model Exchange the steps are the importer's (set
+/// time and states along the derivatives, completed integrator step, event iteration), and the
+/// Co-Simulation functions must be refused.
+pub fn run_as<M: Fmi2Model>(ty: FmuType, data: &[u8], limits: &Limits) -> Summary {
+    let mut r = Runner::<M>::new(ty, data, limits.clone());
     while !r.src.done() {
         r.op();
     }
@@ -159,6 +166,15 @@ impl Depth {
         replays: 1_000,
         round_trips: 1_000,
     };
+
+    /// What 1000 Model Exchange programs reach on every FMU (steps: completed integrator
+    /// steps; no step is discarded or replayed in Model Exchange).
+    pub const MODEL_EXCHANGE: Depth = Depth {
+        steps_ok: 5_000,
+        steps_discarded: 0,
+        replays: 0,
+        round_trips: 1_000,
+    };
 }
 
 /// Runs the programs `program(seed)` for `seeds` on `M` (panicking with the seed that
@@ -170,12 +186,23 @@ pub fn check_random_programs<M: Fmi2Model>(
     fast: u64,
     depth: Depth,
 ) -> Summary {
+    check_random_programs_as::<M>(FmuType::CoSimulation, seeds, program, fast, depth)
+}
+
+/// [`check_random_programs`] on instances of type `ty` (states reached: those of `ty`).
+pub fn check_random_programs_as<M: Fmi2Model>(
+    ty: FmuType,
+    seeds: std::ops::Range<u64>,
+    program: impl Fn(u64) -> Vec<u8>,
+    fast: u64,
+    depth: Depth,
+) -> Summary {
     let limits = Limits::default();
     let started = Instant::now();
     let mut total = Summary::default();
     for seed in seeds.clone() {
         let data = program(seed);
-        let result = std::panic::catch_unwind(|| run::<M>(&data, &limits));
+        let result = std::panic::catch_unwind(|| run_as::<M>(ty, &data, &limits));
         match result {
             Ok(s) => total.add(&s),
             Err(_) => panic!(
@@ -194,14 +221,25 @@ pub fn check_random_programs<M: Fmi2Model>(
     );
     let [_, _, _, _, fatal] = total.by_status;
     assert_eq!(fatal, 0);
-    for (i, count) in total.by_state.iter().take(6).enumerate() {
-        assert!(*count > 0, "state {i} never visited: {total}");
+    for (i, (s, count)) in MachineState::ALL.iter().zip(&total.by_state).enumerate() {
+        let of_type = match ty {
+            FmuType::CoSimulation => i < 6,
+            FmuType::ModelExchange => !matches!(
+                s,
+                MachineState::StepComplete | MachineState::StepFailed | MachineState::Fatal
+            ),
+        };
+        assert!(
+            !of_type || *count > 0,
+            "state {} never visited: {total}",
+            s.name()
+        );
     }
     if seeds.end - seeds.start >= fast {
-        assert!(total.steps_ok > depth.steps_ok, "{total}");
+        assert!(total.steps_ok >= depth.steps_ok, "{total}");
         assert!(total.steps_discarded >= depth.steps_discarded, "{total}");
-        assert!(total.replays > depth.replays, "{total}");
-        assert!(total.round_trips > depth.round_trips, "{total}");
+        assert!(total.replays >= depth.replays, "{total}");
+        assert!(total.round_trips >= depth.round_trips, "{total}");
     }
     total
 }
@@ -215,6 +253,27 @@ pub fn check_random_programs<M: Fmi2Model>(
 macro_rules! sequence_suite {
     ($model:ty) => {
         sequence_suite!($model, api_ops::Depth::ANY);
+    };
+    (model_exchange $model:ty) => {
+        #[test]
+        fn random_model_exchange_sequences_keep_every_property() {
+            let env = |name: &str| {
+                std::env::var(name).ok().map(|v| {
+                    v.parse::<u64>()
+                        .unwrap_or_else(|_| panic!("{name}={v} is not a number"))
+                })
+            };
+            const FAST: u64 = 1000;
+            let n = env("FMU_SEQUENCES").unwrap_or(FAST);
+            let first = env("FMU_SEQUENCES_SEED").unwrap_or(0);
+            api_ops::check_random_programs_as::<$model>(
+                fmi2_cs::FmuType::ModelExchange,
+                first..first + n,
+                prng::program,
+                FAST,
+                api_ops::Depth::MODEL_EXCHANGE,
+            );
+        }
     };
     ($model:ty, $depth:expr) => {
         #[test]
@@ -316,6 +375,16 @@ enum Func {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominals,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
 }
 
 impl Func {
@@ -349,13 +418,106 @@ impl Func {
             Func::GetIntegerStatus => "fmi2GetIntegerStatus",
             Func::GetBooleanStatus => "fmi2GetBooleanStatus",
             Func::GetStringStatus => "fmi2GetStringStatus",
+            Func::SetTime => "fmi2SetTime",
+            Func::SetContinuousStates => "fmi2SetContinuousStates",
+            Func::GetDerivatives => "fmi2GetDerivatives",
+            Func::GetEventIndicators => "fmi2GetEventIndicators",
+            Func::GetContinuousStates => "fmi2GetContinuousStates",
+            Func::GetNominals => "fmi2GetNominalsOfContinuousStates",
+            Func::EnterEventMode => "fmi2EnterEventMode",
+            Func::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Func::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Func::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
         }
+    }
+
+    /// Whether the function is one of Model Exchange only (`Some(true)`), of Co-Simulation
+    /// only (`Some(false)`), or of both (`None`).
+    fn model_exchange_only(self) -> Option<bool> {
+        match self {
+            Func::SetInputDerivatives
+            | Func::GetOutputDerivatives
+            | Func::DoStep
+            | Func::CancelStep
+            | Func::GetStatus
+            | Func::GetRealStatus
+            | Func::GetIntegerStatus
+            | Func::GetBooleanStatus
+            | Func::GetStringStatus => Some(false),
+            Func::SetTime
+            | Func::SetContinuousStates
+            | Func::GetDerivatives
+            | Func::GetEventIndicators
+            | Func::GetContinuousStates
+            | Func::GetNominals
+            | Func::EnterEventMode
+            | Func::NewDiscreteStates
+            | Func::EnterContinuousTimeMode
+            | Func::CompletedIntegratorStep => Some(true),
+            _ => None,
+        }
+    }
+}
+
+/// May `f` be called in state `s` of an instance of type `ty` (a function of the other type
+/// never)?
+fn allowed(f: Func, s: MachineState, ty: FmuType) -> bool {
+    match (ty, f.model_exchange_only()) {
+        (FmuType::CoSimulation, Some(true)) | (FmuType::ModelExchange, Some(false)) => false,
+        (FmuType::CoSimulation, _) => allowed_cs(f, s),
+        (FmuType::ModelExchange, _) => allowed_me(f, s),
+    }
+}
+
+/// FMI 2.0 section 3.2.3, Model Exchange: may `f` be called in state `s`? Deviations of the
+/// layer that the standard permits are marked.
+fn allowed_me(f: Func, s: MachineState) -> bool {
+    use MachineState::*;
+    let not_fatal = s != Fatal;
+    match f {
+        Func::SetDebugLogging
+        | Func::Reset
+        | Func::GetState
+        | Func::SetState
+        | Func::Serialize
+        | Func::Deserialize
+        | Func::GetReal
+        | Func::GetInteger
+        | Func::GetBoolean
+        | Func::GetString => not_fatal,
+        // The layer answers the nominals in every state but fatal (they are fixed).
+        Func::GetNominals => not_fatal,
+        Func::SetupExperiment | Func::EnterInit => s == Instantiated,
+        Func::ExitInit => s == InitializationMode,
+        Func::Terminate | Func::EnterEventMode | Func::SetTime => {
+            matches!(s, EventMode | ContinuousTimeMode)
+        }
+        Func::SetReal => matches!(
+            s,
+            Instantiated | InitializationMode | EventMode | ContinuousTimeMode
+        ),
+        // Discrete variables change at events only.
+        Func::SetInteger | Func::SetBoolean | Func::SetString => {
+            matches!(s, Instantiated | InitializationMode | EventMode)
+        }
+        // The standard also allows `error`; the layer refuses there (documented in machine.rs).
+        Func::Directional => matches!(
+            s,
+            InitializationMode | EventMode | ContinuousTimeMode | Terminated
+        ),
+        Func::NewDiscreteStates | Func::EnterContinuousTimeMode => s == EventMode,
+        Func::SetContinuousStates | Func::CompletedIntegratorStep => s == ContinuousTimeMode,
+        Func::GetDerivatives | Func::GetEventIndicators | Func::GetContinuousStates => matches!(
+            s,
+            InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error
+        ),
+        _ => false,
     }
 }
 
 /// FMI 2.0 section 4.2.4, Co-Simulation: may `f` be called in state `s`? Deviations of the
 /// layer that the standard permits are marked.
-fn allowed(f: Func, s: MachineState) -> bool {
+fn allowed_cs(f: Func, s: MachineState) -> bool {
     use MachineState::*;
     let not_fatal = s != Fatal;
     match f {
@@ -392,6 +554,7 @@ fn allowed(f: Func, s: MachineState) -> bool {
         | Func::GetIntegerStatus
         | Func::GetBooleanStatus
         | Func::GetStringStatus => matches!(s, StepComplete | StepFailed | Terminated),
+        _ => false,
     }
 }
 
@@ -400,17 +563,24 @@ fn find<M: Fmi2Model>(ty: VarType, vr: u32) -> Option<&'static VarInfo> {
     M::VARIABLES.iter().find(|v| v.ty == ty && v.vr == vr)
 }
 
-/// May `v` be set in `s` (FMI 2.0 section 4.2.4, the footnotes of `fmi2SetXXX`)?
+/// May `v` be set in `s` (FMI 2.0 sections 3.2.3 and 4.2.4, the footnotes of `fmi2SetXXX`)?
+/// After initialization (stepComplete, eventMode) only inputs and tunable parameters, in
+/// continuousTimeMode only inputs.
 fn settable(v: &VarInfo, s: MachineState) -> bool {
     use MachineState::*;
-    if !matches!(s, Instantiated | InitializationMode | StepComplete) {
+    if !matches!(
+        s,
+        Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode
+    ) {
         return false;
     }
     match v.causality {
         Causality::Input => true,
-        Causality::Parameter => {
-            v.variability == Variability::Tunable || matches!(s, Instantiated | InitializationMode)
-        }
+        Causality::Parameter => match s {
+            Instantiated | InitializationMode => true,
+            ContinuousTimeMode => false,
+            _ => v.variability == Variability::Tunable,
+        },
         _ => false,
     }
 }
@@ -453,6 +623,7 @@ const STATUS_KINDS: [sys::fmi2StatusKind; 4] = [
 // The runner
 
 struct Runner<'a, M: Fmi2Model> {
+    ty: FmuType,
     src: Source<'a>,
     inst: Instance<M>,
     saved: Vec<FmuState<M>>,
@@ -461,9 +632,9 @@ struct Runner<'a, M: Fmi2Model> {
     summary: Summary,
 }
 
-fn new_instance<M: Fmi2Model>(logging_on: bool) -> Instance<M> {
-    Instance::new_with_memory_log("seq", M::GUID, None, logging_on)
-        .unwrap_or_else(|log| panic!("instantiating the valve failed: {log:?}"))
+fn new_instance<M: Fmi2Model>(ty: FmuType, logging_on: bool) -> Instance<M> {
+    Instance::with_memory_log(ty, "seq", M::GUID, None, logging_on)
+        .unwrap_or_else(|log| panic!("instantiating {} failed: {log:?}", M::MODEL_IDENTIFIER))
 }
 
 fn real_outputs<M: Fmi2Model>() -> impl Iterator<Item = &'static VarInfo> {
@@ -473,10 +644,11 @@ fn real_outputs<M: Fmi2Model>() -> impl Iterator<Item = &'static VarInfo> {
 }
 
 impl<'a, M: Fmi2Model> Runner<'a, M> {
-    fn new(data: &'a [u8], limits: Limits) -> Self {
+    fn new(ty: FmuType, data: &'a [u8], limits: Limits) -> Self {
         Runner {
+            ty,
             src: Source { data, at: 0 },
-            inst: new_instance::<M>(false),
+            inst: new_instance::<M>(ty, false),
             saved: Vec::new(),
             history: VecDeque::new(),
             limits,
@@ -579,7 +751,7 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
         if status == Status::Fatal {
             self.violated(&format!("fmi2Fatal; log {log:?}"));
         }
-        let may = allowed(f, before);
+        let may = allowed(f, before, self.ty);
         if !may || refused {
             if status != Status::Error {
                 self.violated(&format!(
@@ -591,7 +763,8 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
                     }
                 ));
             }
-            if !may && f != Func::CancelStep {
+            let own_type = f.model_exchange_only() != Some(self.ty == FmuType::CoSimulation);
+            if !may && f != Func::CancelStep && own_type {
                 let needle = format!("not allowed in state {}", before.name());
                 if !log.iter().any(|r| r.message.contains(&needle)) {
                     self.violated(&format!("no log saying \"{needle}\": {log:?}"));
@@ -824,6 +997,8 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
             11 => self.set_boolean(),
             12 => self.get_boolean(),
             13 => self.strings(),
+            14 if self.ty == FmuType::ModelExchange => self.me_any(),
+            15..=17 | 29 | 31 if self.ty == FmuType::ModelExchange => self.me_step(),
             14 => self.do_step_any(),
             15..=17 => {
                 let h = self.step_size();
@@ -919,7 +1094,10 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
             Func::ExitInit,
             "fmi2ExitInitializationMode".into(),
             false,
-            Next::To(MachineState::StepComplete),
+            Next::To(match self.ty {
+                FmuType::CoSimulation => MachineState::StepComplete,
+                FmuType::ModelExchange => MachineState::EventMode,
+            }),
             |i| i.exit_initialization_mode(),
         )
     }
@@ -946,8 +1124,198 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
                 |i| i.set_real(&[vr], &[x]),
             );
         }
-        if self.enter() == Status::Ok {
-            self.exit();
+        if self.enter() == Status::Ok
+            && self.exit() == Status::Ok
+            && self.ty == FmuType::ModelExchange
+        {
+            self.enter_continuous_time();
+        }
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Model Exchange
+
+    /// From eventMode: event iteration until no new discrete states are needed (at most 10
+    /// rounds), then continuousTimeMode.
+    fn enter_continuous_time(&mut self) {
+        for _ in 0..10 {
+            match self.new_discrete_states() {
+                Some(info) if info.new_discrete_states_needed => {}
+                Some(_) => break,
+                None => return,
+            }
+        }
+        self.call(
+            Func::EnterContinuousTimeMode,
+            "fmi2EnterContinuousTimeMode".into(),
+            false,
+            Next::To(MachineState::ContinuousTimeMode),
+            |i| i.enter_continuous_time_mode(),
+        );
+    }
+
+    fn new_discrete_states(&mut self) -> Option<fmi2_cs::EventInfo> {
+        let (_, info) = self.same_with(
+            Func::NewDiscreteStates,
+            "fmi2NewDiscreteStates".into(),
+            false,
+            |i| i.new_discrete_states(),
+        );
+        info
+    }
+
+    /// An array getter of Model Exchange (`f` one of them) with `n` values, `n` the right size
+    /// or not; the values if OK (all finite, property 6).
+    fn me_array(&mut self, f: Func, n: usize) -> Option<Vec<f64>> {
+        let right = match f {
+            Func::GetEventIndicators => M::N_EVENT_INDICATORS,
+            _ => M::N_STATES,
+        };
+        let mut v = vec![0.0; n];
+        let status = self.same(
+            f,
+            format!("{}({n} values)", f.c_name()),
+            n != right,
+            |i| match f {
+                Func::GetDerivatives => i.get_derivatives(&mut v),
+                Func::GetEventIndicators => i.get_event_indicators(&mut v),
+                Func::GetContinuousStates => i.get_continuous_states(&mut v),
+                _ => i.get_nominals_of_continuous_states(&mut v),
+            },
+        );
+        (status == Status::Ok).then(|| {
+            self.check_finite(f.c_name(), &v);
+            v
+        })
+    }
+
+    /// A Model Exchange call with arguments from the program, valid or not.
+    fn me_any(&mut self) {
+        let nx = M::N_STATES;
+        match self.src.u8() % 8 {
+            0 => {
+                // Time going back is refused, but from which time on (the last accepted
+                // point, which a restored state moves) is the layer's; `me_checks.rs` checks
+                // it. Here only a time that is no number must be refused.
+                let t = self.real_value(None);
+                self.same(
+                    Func::SetTime,
+                    format!("fmi2SetTime({t:?})"),
+                    !t.is_finite(),
+                    |i| i.set_time(t),
+                );
+            }
+            1 => {
+                let n = if self.src.u8().is_multiple_of(8) {
+                    nx + 1
+                } else {
+                    nx
+                };
+                let x: Vec<f64> = (0..n).map(|_| self.real_value(None)).collect();
+                let refused = n != nx || x.iter().any(|v| !v.is_finite());
+                self.same(
+                    Func::SetContinuousStates,
+                    format!("fmi2SetContinuousStates({x:?})"),
+                    refused,
+                    |i| i.set_continuous_states(&x),
+                );
+            }
+            2..=5 => {
+                let f = [
+                    Func::GetDerivatives,
+                    Func::GetEventIndicators,
+                    Func::GetContinuousStates,
+                    Func::GetNominals,
+                ][usize::from(self.src.u8() % 4)];
+                let right = if f == Func::GetEventIndicators {
+                    M::N_EVENT_INDICATORS
+                } else {
+                    nx
+                };
+                let n = if self.src.u8().is_multiple_of(8) {
+                    right + 1
+                } else {
+                    right
+                };
+                self.me_array(f, n);
+            }
+            6 => {
+                self.call(
+                    Func::EnterEventMode,
+                    "fmi2EnterEventMode".into(),
+                    false,
+                    Next::To(MachineState::EventMode),
+                    |i| i.enter_event_mode(),
+                );
+            }
+            _ => {
+                if self.inst.machine_state() == MachineState::EventMode {
+                    self.enter_continuous_time();
+                } else {
+                    self.new_discrete_states();
+                }
+            }
+        }
+    }
+
+    /// One step of an importer's explicit Euler integrator: time and states advanced along the
+    /// derivatives, the completed step, and the event iteration the FMU asks for or an event
+    /// indicator's sign change calls for.
+    fn me_step(&mut self) {
+        if self.inst.machine_state() == MachineState::EventMode {
+            self.enter_continuous_time();
+        }
+        let h = self.step_size() * 1e-2;
+        let (Some(x), Some(dx), Some(z0)) = (
+            self.me_array(Func::GetContinuousStates, M::N_STATES),
+            self.me_array(Func::GetDerivatives, M::N_STATES),
+            self.me_array(Func::GetEventIndicators, M::N_EVENT_INDICATORS),
+        ) else {
+            return;
+        };
+        let t = self.inst.time() + h;
+        if self.same(Func::SetTime, format!("fmi2SetTime({t:?})"), false, |i| {
+            i.set_time(t)
+        }) != Status::Ok
+        {
+            return;
+        }
+        let x1: Vec<f64> = x.iter().zip(&dx).map(|(x, d)| x + h * d).collect();
+        let refused = x1.iter().any(|v| !v.is_finite());
+        if self.same(
+            Func::SetContinuousStates,
+            format!("fmi2SetContinuousStates({x1:?})"),
+            refused,
+            |i| i.set_continuous_states(&x1),
+        ) != Status::Ok
+        {
+            return;
+        }
+        let Some(z1) = self.me_array(Func::GetEventIndicators, M::N_EVENT_INDICATORS) else {
+            return;
+        };
+        let (status, enter) = self.same_with(
+            Func::CompletedIntegratorStep,
+            "fmi2CompletedIntegratorStep(true)".into(),
+            false,
+            |i| i.completed_integrator_step(true),
+        );
+        if status != Status::Ok {
+            return;
+        }
+        self.summary.steps_ok += 1;
+        let crossed = z0.iter().zip(&z1).any(|(a, b)| (*a > 0.0) != (*b > 0.0));
+        if enter == Some(true) || crossed {
+            let st = self.call(
+                Func::EnterEventMode,
+                "fmi2EnterEventMode".into(),
+                false,
+                Next::To(MachineState::EventMode),
+                |i| i.enter_event_mode(),
+            );
+            if st == Status::Ok {
+                self.enter_continuous_time();
+            }
         }
     }
 
@@ -1391,6 +1759,9 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
                         v.variability != Variability::Tunable
                             && state != MachineState::InitializationMode
                     }
+                    // In Model Exchange the continuous states (locals or outputs) are knowns
+                    // too; this oracle does not know which are states, so either answer goes.
+                    Causality::Local | Causality::Output => self.ty == FmuType::CoSimulation,
                     _ => true,
                 })
         });
@@ -1502,7 +1873,7 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
                 )
                 | (Func::GetBooleanStatus, sys::fmi2StatusKind_fmi2Terminated)
         );
-        if allowed(f, before) {
+        if allowed(f, before, self.ty) {
             let want = if supported {
                 Status::Ok
             } else {
@@ -1566,7 +1937,7 @@ impl<'a, M: Fmi2Model> Runner<'a, M> {
             "{00000000-0000-0000-0000-000000000000}".to_owned()
         };
         self.remember(format!("fmi2Instantiate(guid {guid}, loggingOn {logging})"));
-        match Instance::<M>::new_with_memory_log("seq", &guid, None, logging) {
+        match Instance::<M>::with_memory_log(self.ty, "seq", &guid, None, logging) {
             Ok(i) if good => self.inst = i,
             Ok(_) => self.violated("a wrong GUID was accepted"),
             Err(log) if good => self.violated(&format!("instantiation failed: {log:?}")),
