@@ -6,10 +6,10 @@
 //! checks with their own [`Subject`]:
 //!
 //! * [`declared_structure_covers_the_detected_sparsity`] perturbs every state and input at
-//!   every operating point, and every derivative or output that moves must be declared as
-//!   depending on it (`<Derivatives>`, `<Outputs>`); every parameter and input is perturbed
-//!   before initialization, and every initial unknown that moves must be declared as depending
-//!   on it (`<InitialUnknowns>`). The declared lists are the union over the points, which
+//!   every operating point, and every derivative or output that moves by more than round-off
+//!   ([`moves`]) must be declared as depending on it (`<Derivatives>`, `<Outputs>`); every
+//!   parameter and input is perturbed before initialization, and every initial unknown that
+//!   moves so must be declared as depending on it (`<InitialUnknowns>`). The declared lists are the union over the points, which
 //!   cover the model's modes: a declared dependency that no point shows fails too, so the
 //!   lists cannot grow beyond what the model does;
 //! * [`directional_derivatives_match_central_differences`] compares
@@ -27,18 +27,18 @@
 //! * [`corrupted_state_bytes_are_refused_or_restored_sanely`] checks that seeded corruptions of such a
 //!   state (most with the checksum fixed, so that they reach the model's payload) are refused
 //!   with a message and no change, or restore to finite values;
-//! * [`random_call_sequences_follow_the_state_machine`] runs seeded random sequences of legal
-//!   and illegal Model Exchange calls, each status against the state machine of FMI 2.0 section
-//!   3.2.3 (as the layer's `machine.rs` documents it), recovery by `fmi2Reset` checked
-//!   against the reference run;
+//! * random call sequences of Model Exchange, legal and illegal, each status against the
+//!   state machine of FMI 2.0 section 3.2.3, are the programs of
+//!   `tests/common/reliability/api_ops.rs`, which every FMU's tests run in both interface
+//!   types;
 //! * [`initialization_mode_gives_the_initial_values`] checks that states, derivatives, event indicators
 //!   and outputs read in initializationMode are those that initialization then fixes.
 #![allow(dead_code)]
 
 /// Declares the suite's checks as `#[test]` functions of the including test crate, each on the
 /// `subject()` that the crate defines (its FMU and operating points): the declared structure,
-/// directional derivatives, serialized states, bad calls, 1000 random call sequences, the
-/// values of initialization mode and 2000 corrupted state payloads.
+/// directional derivatives, serialized states, bad calls, the values of initialization mode
+/// and 2000 corrupted state payloads.
 #[allow(unused_macros)]
 macro_rules! me_suite {
     () => {
@@ -47,7 +47,6 @@ macro_rules! me_suite {
             directional_derivatives_match_central_differences(),
             serialized_states_round_trip_in_continuous_time_mode(),
             bad_calls_are_refused_and_the_instance_recovers(),
-            random_call_sequences_follow_the_state_machine(1000),
             initialization_mode_gives_the_initial_values(),
             corrupted_state_bytes_are_refused_or_restored_sanely(2000),
         );
@@ -63,12 +62,12 @@ macro_rules! me_suite {
 }
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::ffi::{CString, c_char};
+use std::ffi::c_char;
 use std::ptr::{null, null_mut};
 
 use fmi2_build::{Causality, Initial, ModelDescription, VarType, Variability, Variable};
 use fmi2_cs::sys;
-use fmi2_cs::testing::{LoadedFmu, Recorder, callbacks};
+use fmi2_cs::testing::{LoadedFmu, Recorder, instantiate};
 
 /// `fmi2OK`.
 pub const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
@@ -155,13 +154,7 @@ impl<'a> Me<'a> {
     /// An instance of type `ty`; `None` if `fmi2Instantiate` returned NULL.
     pub fn of_type(s: &Subject<'a>, ty: sys::fmi2Type) -> Option<Self> {
         let rec = Box::new(Recorder::default());
-        let cb = callbacks(Some(&rec));
-        let name = CString::new("me-test").unwrap();
-        let guid = CString::new(s.md.guid.as_str()).unwrap();
-        // SAFETY: valid strings and callbacks that outlive the instance (kept in the struct).
-        let c = unsafe {
-            (s.fmu.fmi2Instantiate)(name.as_ptr(), ty, guid.as_ptr(), null(), &*cb, 0, 1)
-        };
+        let (c, cb) = instantiate(s.fmu, "me-test", ty, &s.md.guid, &rec, true);
         (!c.is_null()).then(|| Me {
             fmu: s.fmu,
             c,
@@ -288,42 +281,41 @@ impl<'a> Me<'a> {
         unsafe { (self.fmu.fmi2SetContinuousStates)(self.c, x.as_ptr(), x.len()) }
     }
 
+    /// `n` values of the array getter `get` named `what` (panics unless OK).
+    fn array(
+        &self,
+        what: &str,
+        n: usize,
+        get: <sys::fmi2GetDerivativesTYPE as fmi2_cs::testing::FnOf>::F,
+    ) -> Vec<f64> {
+        let mut v = vec![f64::NAN; n];
+        // SAFETY: a live instance, `n` writable values.
+        let st = unsafe { get(self.c, v.as_mut_ptr(), n) };
+        assert_eq!(st, OK, "{what}: {}", self.log());
+        v
+    }
+
     /// `fmi2GetContinuousStates` (panics unless OK).
     pub fn x(&self) -> Vec<f64> {
-        let mut x = vec![f64::NAN; self.nx];
-        // SAFETY: a live instance, `nx` writable values.
-        let st = unsafe { (self.fmu.fmi2GetContinuousStates)(self.c, x.as_mut_ptr(), self.nx) };
-        assert_eq!(st, OK, "fmi2GetContinuousStates: {}", self.log());
-        x
+        let get = self.fmu.fmi2GetContinuousStates;
+        self.array("fmi2GetContinuousStates", self.nx, get)
     }
 
     /// `fmi2GetDerivatives` (panics unless OK).
     pub fn dx(&self) -> Vec<f64> {
-        let mut d = vec![f64::NAN; self.nx];
-        // SAFETY: a live instance, `nx` writable values.
-        let st = unsafe { (self.fmu.fmi2GetDerivatives)(self.c, d.as_mut_ptr(), self.nx) };
-        assert_eq!(st, OK, "fmi2GetDerivatives: {}", self.log());
-        d
+        self.array("fmi2GetDerivatives", self.nx, self.fmu.fmi2GetDerivatives)
     }
 
     /// `fmi2GetEventIndicators` (panics unless OK).
     pub fn z(&self) -> Vec<f64> {
-        let mut z = vec![f64::NAN; self.nz];
-        // SAFETY: a live instance, `nz` writable values.
-        let st = unsafe { (self.fmu.fmi2GetEventIndicators)(self.c, z.as_mut_ptr(), self.nz) };
-        assert_eq!(st, OK, "fmi2GetEventIndicators: {}", self.log());
-        z
+        let get = self.fmu.fmi2GetEventIndicators;
+        self.array("fmi2GetEventIndicators", self.nz, get)
     }
 
     /// `fmi2GetNominalsOfContinuousStates` (panics unless OK).
     pub fn nominals(&self) -> Vec<f64> {
-        let mut n = vec![f64::NAN; self.nx];
-        // SAFETY: a live instance, `nx` writable values.
-        let st = unsafe {
-            (self.fmu.fmi2GetNominalsOfContinuousStates)(self.c, n.as_mut_ptr(), self.nx)
-        };
-        assert_eq!(st, OK, "fmi2GetNominalsOfContinuousStates: {}", self.log());
-        n
+        let get = self.fmu.fmi2GetNominalsOfContinuousStates;
+        self.array("fmi2GetNominalsOfContinuousStates", self.nx, get)
     }
 
     /// `fmi2SetReal` of one variable.
@@ -538,7 +530,22 @@ fn observe(me: &Me<'_>, out_vrs: &[u32]) -> Vec<f64> {
     v
 }
 
-/// Adds to `seen` the unknowns (row indices) whose value differs between `base` and `moved`.
+/// How far a value must move, in units in the last place of the larger of the two values,
+/// for a perturbation to count as a dependency: the perturbations move a value that depends
+/// on the known by about 1e-6 of its size times the sensitivity (millions of ulps), while
+/// the same value computed along another path of floating-point operations (an iterative
+/// solution, a sum regrouped by the compiler) differs by a few ulps. A move from or to
+/// exactly zero always counts.
+pub const ROUND_OFF_ULPS: f64 = 64.0;
+
+/// Whether `moved` differs from `base` by more than round-off ([`ROUND_OFF_ULPS`]).
+pub fn moves(base: f64, moved: f64) -> bool {
+    let size = base.abs().max(moved.abs());
+    (moved - base).abs() > ROUND_OFF_ULPS * f64::EPSILON * size
+}
+
+/// Adds to `seen` the unknowns (row indices) whose value differs between `base` and `moved`
+/// by more than round-off ([`moves`]).
 fn record_moves(
     base: &[f64],
     moved: &[f64],
@@ -547,7 +554,7 @@ fn record_moves(
     seen: &mut BTreeMap<usize, BTreeSet<usize>>,
 ) {
     for ((b, m), &row) in base.iter().zip(moved).zip(rows) {
-        if b.to_bits() != m.to_bits() {
+        if moves(*b, *m) {
             seen.entry(row).or_default().insert(known);
         }
     }
@@ -1209,103 +1216,6 @@ pub fn bad_calls_are_refused_and_the_instance_recovers(s: &Subject<'_>) {
     }
 }
 
-/// The Model Exchange states a sequence can reach (`fatal` is not reachable by calls).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum St {
-    Instantiated,
-    InitializationMode,
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-    Error,
-}
-
-/// The calls of the random sequences.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Op {
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    NewDiscreteStates,
-    EnterContinuousTimeMode,
-    EnterEventMode,
-    CompletedIntegratorStep,
-    SetTime,
-    SetContinuousStates,
-    GetDerivatives,
-    GetEventIndicators,
-    GetContinuousStates,
-    GetNominals,
-    Terminate,
-    Reset,
-    SetInput,
-    SetFixedParameter,
-    DoStep,
-    StateRoundTrip,
-    SerializedRoundTrip,
-    DirectionalDerivative,
-}
-
-const OPS: [Op; 21] = [
-    Op::SetupExperiment,
-    Op::EnterInitializationMode,
-    Op::ExitInitializationMode,
-    Op::NewDiscreteStates,
-    Op::EnterContinuousTimeMode,
-    Op::EnterEventMode,
-    Op::CompletedIntegratorStep,
-    Op::SetTime,
-    Op::SetContinuousStates,
-    Op::GetDerivatives,
-    Op::GetEventIndicators,
-    Op::GetContinuousStates,
-    Op::GetNominals,
-    Op::Terminate,
-    Op::Reset,
-    Op::SetInput,
-    Op::SetFixedParameter,
-    Op::DoStep,
-    Op::StateRoundTrip,
-    Op::SerializedRoundTrip,
-    Op::DirectionalDerivative,
-];
-
-impl Op {
-    /// The states in which the call is allowed (FMI 2.0 section 3.2.3, with the layer's
-    /// documented choices), and the state it leads to from there.
-    fn rule(self, st: St) -> Option<St> {
-        use St::*;
-        let stay = Some(st);
-        match (self, st) {
-            (Op::SetupExperiment, Instantiated) => stay,
-            (Op::EnterInitializationMode, Instantiated) => Some(InitializationMode),
-            (Op::ExitInitializationMode, InitializationMode) => Some(EventMode),
-            (Op::NewDiscreteStates, EventMode) => stay,
-            (Op::EnterContinuousTimeMode, EventMode) => Some(ContinuousTimeMode),
-            (Op::EnterEventMode, EventMode | ContinuousTimeMode) => Some(EventMode),
-            (Op::CompletedIntegratorStep, ContinuousTimeMode) => stay,
-            (Op::SetTime, EventMode | ContinuousTimeMode) => stay,
-            (Op::SetContinuousStates, ContinuousTimeMode) => stay,
-            (
-                Op::GetDerivatives | Op::GetEventIndicators | Op::GetContinuousStates,
-                InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error,
-            ) => stay,
-            (Op::GetNominals | Op::StateRoundTrip | Op::SerializedRoundTrip, _) => stay,
-            (Op::Terminate, EventMode | ContinuousTimeMode) => Some(Terminated),
-            (Op::Reset, _) => Some(Instantiated),
-            (Op::SetInput, Instantiated | InitializationMode | EventMode | ContinuousTimeMode) => {
-                stay
-            }
-            (Op::SetFixedParameter, Instantiated | InitializationMode) => stay,
-            (
-                Op::DirectionalDerivative,
-                InitializationMode | EventMode | ContinuousTimeMode | Terminated,
-            ) => stay,
-            _ => None,
-        }
-    }
-}
-
 /// xorshift64*: a small seeded generator, enough to pick calls.
 struct Rng(u64);
 
@@ -1316,182 +1226,6 @@ impl Rng {
         self.0 ^= self.0 >> 27;
         (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 33) as usize % n
     }
-}
-
-/// See the module documentation: `programs` sequences of 80 calls each.
-pub fn random_call_sequences_follow_the_state_machine(s: &Subject<'_>, programs: u64) {
-    let md = s.md;
-    let r = roles(md);
-    let input = r.inputs[0].1.vr;
-    let der0 = r.derivatives[0].1.vr;
-    let state0 = r.states[0].1.vr;
-    let fixed = md
-        .variables
-        .iter()
-        .find(|v| {
-            v.causality == Causality::Parameter
-                && v.variability == Variability::Fixed
-                && v.ty == VarType::Real
-        })
-        .expect("a fixed Real parameter")
-        .vr;
-    let reference = reference_run(s);
-    let mut visited = BTreeSet::new();
-    let mut refused = 0usize;
-    for seed in 0..programs {
-        let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (seed + 1).wrapping_mul(0xD1B5_4A32_D192_ED03));
-        let me = Me::new(s);
-        let starts = |me: &Me<'_>| {
-            for (name, value) in &s.points[0].starts {
-                me.start(md, name, *value);
-            }
-        };
-        starts(&me);
-        let mut st = St::Instantiated;
-        let mut t = 0.0;
-        let mut trace = Vec::new();
-        for _ in 0..80 {
-            // Mostly a legal call (so that the sequences get deep), else any call.
-            let legal: Vec<Op> = OPS
-                .iter()
-                .copied()
-                .filter(|o| o.rule(st).is_some())
-                .collect();
-            let op = if rng.below(8) == 0 {
-                OPS[rng.below(OPS.len())]
-            } else {
-                legal[rng.below(legal.len())]
-            };
-            trace.push(format!("{op:?} in {st:?}"));
-            let expected = op.rule(st);
-            let status = match op {
-                Op::SetupExperiment => unsafe {
-                    // SAFETY: a live instance.
-                    (me.fmu.fmi2SetupExperiment)(me.c, 0, 0.0, 0.0, 0, 0.0)
-                },
-                Op::EnterInitializationMode => unsafe {
-                    // SAFETY: a live instance.
-                    (me.fmu.fmi2EnterInitializationMode)(me.c)
-                },
-                Op::ExitInitializationMode => me.exit(),
-                Op::NewDiscreteStates => me.new_discrete_states().0,
-                Op::EnterContinuousTimeMode => me.enter_ct(),
-                Op::EnterEventMode => me.enter_event(),
-                Op::CompletedIntegratorStep => me.completed(),
-                Op::SetTime => {
-                    let st = me.set_time(t + 1e-7);
-                    if st == OK {
-                        t += 1e-7;
-                    }
-                    st
-                }
-                // The current states back in continuousTimeMode; elsewhere the call is refused
-                // whatever it sends.
-                Op::SetContinuousStates => match st {
-                    St::ContinuousTimeMode => me.set_x(&me.x()),
-                    _ => me.set_x(&me.nominals()),
-                },
-                Op::GetDerivatives | Op::GetEventIndicators | Op::GetContinuousStates => {
-                    let n = if op == Op::GetEventIndicators {
-                        me.nz
-                    } else {
-                        me.nx
-                    };
-                    let mut v = vec![f64::NAN; n];
-                    // SAFETY: a live instance, n writable values.
-                    let st = unsafe {
-                        match op {
-                            Op::GetDerivatives => {
-                                (me.fmu.fmi2GetDerivatives)(me.c, v.as_mut_ptr(), n)
-                            }
-                            Op::GetEventIndicators => {
-                                (me.fmu.fmi2GetEventIndicators)(me.c, v.as_mut_ptr(), n)
-                            }
-                            _ => (me.fmu.fmi2GetContinuousStates)(me.c, v.as_mut_ptr(), n),
-                        }
-                    };
-                    if st == OK {
-                        assert!(v.iter().all(|x| x.is_finite()), "{op:?} gave {v:?}");
-                    }
-                    st
-                }
-                Op::GetNominals => {
-                    let n = me.nominals();
-                    assert!(n.iter().all(|x| x.is_finite() && *x > 0.0));
-                    OK
-                }
-                Op::Terminate => me.terminate(),
-                Op::Reset => {
-                    let r = me.reset();
-                    if r == OK {
-                        starts(&me);
-                        t = 0.0;
-                    }
-                    r
-                }
-                Op::SetInput => {
-                    let mut u = f64::NAN;
-                    // SAFETY: a live instance, one value.
-                    assert_eq!(unsafe { (me.fmu.fmi2GetReal)(me.c, &input, 1, &mut u) }, OK);
-                    me.set_real(input, u)
-                }
-                Op::SetFixedParameter => {
-                    let p = me.reals(&[fixed])[0];
-                    me.set_real(fixed, p)
-                }
-                // SAFETY: a live instance.
-                Op::DoStep => unsafe { (me.fmu.fmi2DoStep)(me.c, t, 1e-6, 1) },
-                Op::StateRoundTrip => {
-                    let saved = me.get_state();
-                    let r = me.set_state(saved);
-                    me.free_state(saved);
-                    r
-                }
-                Op::SerializedRoundTrip => {
-                    let saved = me.get_state();
-                    let bytes = me.serialize(saved);
-                    me.free_state(saved);
-                    let (r, restored) = me.deserialize(&bytes);
-                    assert_eq!(r, OK, "{}", me.log());
-                    let r = me.set_state(restored);
-                    me.free_state(restored);
-                    r
-                }
-                Op::DirectionalDerivative => me.directional(&[der0], state0, 1.0).0,
-            };
-            let records = me.rec.take();
-            match expected {
-                Some(next) => {
-                    assert_eq!(
-                        status,
-                        OK,
-                        "seed {seed}: {op:?} in {st:?} refused: {records:?}\n{}",
-                        trace.join("\n")
-                    );
-                    st = next;
-                }
-                None => {
-                    assert_eq!(
-                        status,
-                        ERROR,
-                        "seed {seed}: {op:?} in {st:?} not refused\n{}",
-                        trace.join("\n")
-                    );
-                    assert!(
-                        records.iter().any(|r| r.status == ERROR),
-                        "seed {seed}: {op:?} in {st:?}: no error message"
-                    );
-                    refused += 1;
-                    st = St::Error;
-                }
-            }
-            visited.insert(format!("{st:?}"));
-            assert!(me.rec.violations().is_empty(), "{:?}", me.rec.violations());
-        }
-        assert_reset_reproduces(s, &me, &reference, &format!("seed {seed}"));
-    }
-    println!("{programs} programs: {refused} calls refused, states visited {visited:?}");
-    assert_eq!(visited.len(), 6, "some state never reached: {visited:?}");
 }
 
 /// In initializationMode, `fmi2GetContinuousStates`, `fmi2GetDerivatives`,

@@ -1,6 +1,8 @@
 //! The packed pump's shared library as an importer sees it (checks shared by the rig FMUs,
 //! `fmus/common/fmu_checks.rs`), and its Model Exchange
-//! through the C API (the suite of `fmus/common/me_checks.rs`).
+//! through the C API (the suite of `fmus/common/me_checks.rs`); random Co-Simulation call
+//! programs through the safe Rust API (`tests/common/reliability/api_ops.rs`) and arbitrary
+//! state bytes (`state_bytes_check.rs` there).
 
 #[macro_use]
 #[path = "../../common/fmu_checks.rs"]
@@ -8,6 +10,17 @@ mod fmu_checks;
 #[macro_use]
 #[path = "../../common/me_checks.rs"]
 mod me_checks;
+#[macro_use]
+#[allow(dead_code)]
+#[path = "../../../tests/common/reliability/api_ops.rs"]
+mod api_ops;
+#[allow(dead_code)]
+#[path = "../../../tests/common/reliability/prng.rs"]
+mod prng;
+#[macro_use]
+#[allow(dead_code)]
+#[path = "../../../tests/common/reliability/state_bytes_check.rs"]
+mod state_bytes_check;
 
 use me_checks::{Point, Start, Subject};
 use piston_pump::fmu::table;
@@ -44,3 +57,17 @@ fn subject() -> Subject<'static> {
 }
 
 me_suite!();
+
+// Random call programs (`tests/common/reliability/api_ops.rs`), Co-Simulation and Model
+// Exchange.
+sequence_suite!(hybrid_model::Simulation<piston_pump::model::Pump, 1>);
+sequence_suite!(model_exchange hybrid_model::Simulation<piston_pump::model::Pump, 1>);
+
+// Arbitrary bytes into fmi2DeSerializeFMUstate of a Co-Simulation instance in the middle of a
+// run, in the four framings of `tests/common/reliability/state_bytes_check.rs`.
+state_bytes_suite!(
+    hybrid_model::Simulation<piston_pump::model::Pump, 1>,
+    &[("p", 10e6)],
+    &[("p", 12e6)],
+    2000
+);

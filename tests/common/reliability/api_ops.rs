@@ -1,5 +1,5 @@
 //! API-call programs over the safe Rust mirror of the FMI 2.0 functions,
-//! `fmi2_cs::Instance<ValveFmu>`: a byte string is decoded into a sequence of calls (which
+//! `fmi2_cs::Instance<M>` of any FMU model `M` of the workspace: a byte string is decoded into a sequence of calls (which
 //! function, which variables, which values, which times) and run against one instance, and
 //! every property below is checked after every call.
 //!
@@ -38,15 +38,9 @@ use std::collections::VecDeque;
 use std::time::{Duration, Instant};
 
 use fmi2_cs::{
-    Causality, Fmi2Model, FmuState, Instance, LogRecord, MachineState, Status, VarInfo, VarType,
-    Variability, sys,
+    Causality, Fmi2Model, FmuState, FmuType, Instance, LogRecord, MachineState, Status, VarInfo,
+    VarType, Variability, sys,
 };
-use pc_flow_control_valve::ValveFmu;
-
-type Fmu = Instance<ValveFmu>;
-
-/// The valve's variable table (generated from `modelDescription.xml` by `fmi2-build`).
-const VARS: &[VarInfo] = <ValveFmu as Fmi2Model>::VARIABLES;
 
 /// Bounds of a run.
 #[derive(Debug, Clone)]
@@ -79,7 +73,7 @@ pub struct Summary {
     /// Calls by returned status: OK, Warning, Discard, Error, Fatal.
     pub by_status: [u64; 5],
     /// Calls by the state they were made in (`MachineState::ALL` order).
-    pub by_state: [u64; 7],
+    pub by_state: [u64; 9],
     /// Successful `fmi2DoStep` calls.
     pub steps_ok: u64,
     /// Discarded `fmi2DoStep` calls.
@@ -100,7 +94,7 @@ impl Summary {
         for i in 0..5 {
             self.by_status[i] += other.by_status[i];
         }
-        for i in 0..7 {
+        for i in 0..9 {
             self.by_state[i] += other.by_state[i];
         }
         self.steps_ok += other.steps_ok;
@@ -133,13 +127,169 @@ impl std::fmt::Display for Summary {
 }
 
 /// Runs the program `data` (see the module documentation); panics on a violated property.
-pub fn run(data: &[u8], limits: &Limits) -> Summary {
-    let mut r = Runner::new(data, limits.clone());
+pub fn run<M: Fmi2Model>(data: &[u8], limits: &Limits) -> Summary {
+    run_as::<M>(FmuType::CoSimulation, data, limits)
+}
+
+/// [`run`] on an instance of type `ty`: in Model Exchange the steps are the importer's (set
+/// time and states along the derivatives, completed integrator step, event iteration), and the
+/// Co-Simulation functions must be refused.
+pub fn run_as<M: Fmi2Model>(ty: FmuType, data: &[u8], limits: &Limits) -> Summary {
+    let mut r = Runner::<M>::new(ty, data, limits.clone());
     while !r.src.done() {
         r.op();
     }
     r.summary.programs = 1;
     r.summary
+}
+
+/// What a fast run of random programs must reach, so that a generator that stopped getting
+/// deep fails instead of passing vacuously.
+#[derive(Debug, Clone, Copy)]
+pub struct Depth {
+    /// Successful steps.
+    pub steps_ok: u64,
+    /// Discarded steps (an FMU whose steps cannot be discarded: 0).
+    pub steps_discarded: u64,
+    /// Replays from restored states.
+    pub replays: u64,
+    /// State-byte round trips.
+    pub round_trips: u64,
+}
+
+impl Depth {
+    /// What 1000 programs reach on every FMU of the workspace (the valve, whose steps are
+    /// longer, reaches more).
+    pub const ANY: Depth = Depth {
+        steps_ok: 5_000,
+        steps_discarded: 20,
+        replays: 1_000,
+        round_trips: 1_000,
+    };
+
+    /// What 1000 Model Exchange programs reach on every FMU (steps: completed integrator
+    /// steps; no step is discarded or replayed in Model Exchange).
+    pub const MODEL_EXCHANGE: Depth = Depth {
+        steps_ok: 5_000,
+        steps_discarded: 0,
+        replays: 0,
+        round_trips: 1_000,
+    };
+}
+
+/// Runs the programs `program(seed)` for `seeds` on `M` (panicking with the seed that
+/// violates a property), prints the summary, and checks that every state but fatal was
+/// visited and, for `programs >= fast`, that the run reached `depth`.
+pub fn check_random_programs<M: Fmi2Model>(
+    seeds: std::ops::Range<u64>,
+    program: impl Fn(u64) -> Vec<u8>,
+    fast: u64,
+    depth: Depth,
+) -> Summary {
+    check_random_programs_as::<M>(FmuType::CoSimulation, seeds, program, fast, depth)
+}
+
+/// [`check_random_programs`] on instances of type `ty` (states reached: those of `ty`).
+pub fn check_random_programs_as<M: Fmi2Model>(
+    ty: FmuType,
+    seeds: std::ops::Range<u64>,
+    program: impl Fn(u64) -> Vec<u8>,
+    fast: u64,
+    depth: Depth,
+) -> Summary {
+    let limits = Limits::default();
+    let started = Instant::now();
+    let mut total = Summary::default();
+    for seed in seeds.clone() {
+        let data = program(seed);
+        let result = std::panic::catch_unwind(|| run_as::<M>(ty, &data, &limits));
+        match result {
+            Ok(s) => total.add(&s),
+            Err(_) => panic!(
+                "the program of seed {seed} violates a property on {} (message above); \
+                 FMU_SEQUENCES=1 FMU_SEQUENCES_SEED={seed} reproduces it",
+                M::MODEL_IDENTIFIER
+            ),
+        }
+    }
+    println!(
+        "{}: seeds {}..{}: {total} in {:?}",
+        M::MODEL_IDENTIFIER,
+        seeds.start,
+        seeds.end,
+        started.elapsed()
+    );
+    let [_, _, _, _, fatal] = total.by_status;
+    assert_eq!(fatal, 0);
+    for (i, (s, count)) in MachineState::ALL.iter().zip(&total.by_state).enumerate() {
+        let of_type = match ty {
+            FmuType::CoSimulation => i < 6,
+            FmuType::ModelExchange => !matches!(
+                s,
+                MachineState::StepComplete | MachineState::StepFailed | MachineState::Fatal
+            ),
+        };
+        assert!(
+            !of_type || *count > 0,
+            "state {} never visited: {total}",
+            s.name()
+        );
+    }
+    if seeds.end - seeds.start >= fast {
+        assert!(total.steps_ok >= depth.steps_ok, "{total}");
+        assert!(total.steps_discarded >= depth.steps_discarded, "{total}");
+        assert!(total.replays >= depth.replays, "{total}");
+        assert!(total.round_trips >= depth.round_trips, "{total}");
+    }
+    total
+}
+
+/// Declares the test `random_api_sequences_keep_every_property` for the model type `$model`
+/// (by default to reach [`Depth::ANY`]):
+/// 1000 seeded programs (`prng::program`; `FMU_SEQUENCES=<programs>` and
+/// `FMU_SEQUENCES_SEED=<first seed>` for a long run). The
+/// including crate has the modules `api_ops` and `prng` (`tests/common/reliability/`).
+#[allow(unused_macros)]
+macro_rules! sequence_suite {
+    ($model:ty) => {
+        sequence_suite!($model, api_ops::Depth::ANY);
+    };
+    (model_exchange $model:ty) => {
+        #[test]
+        fn random_model_exchange_sequences_keep_every_property() {
+            let env = |name: &str| {
+                std::env::var(name).ok().map(|v| {
+                    v.parse::<u64>()
+                        .unwrap_or_else(|_| panic!("{name}={v} is not a number"))
+                })
+            };
+            const FAST: u64 = 1000;
+            let n = env("FMU_SEQUENCES").unwrap_or(FAST);
+            let first = env("FMU_SEQUENCES_SEED").unwrap_or(0);
+            api_ops::check_random_programs_as::<$model>(
+                fmi2_cs::FmuType::ModelExchange,
+                first..first + n,
+                prng::program,
+                FAST,
+                api_ops::Depth::MODEL_EXCHANGE,
+            );
+        }
+    };
+    ($model:ty, $depth:expr) => {
+        #[test]
+        fn random_api_sequences_keep_every_property() {
+            let env = |name: &str| {
+                std::env::var(name).ok().map(|v| {
+                    v.parse::<u64>()
+                        .unwrap_or_else(|_| panic!("{name}={v} is not a number"))
+                })
+            };
+            const FAST: u64 = 1000;
+            let n = env("FMU_SEQUENCES").unwrap_or(FAST);
+            let first = env("FMU_SEQUENCES_SEED").unwrap_or(0);
+            api_ops::check_random_programs::<$model>(first..first + n, prng::program, FAST, $depth);
+        }
+    };
 }
 
 // -------------------------------------------------------------------------------------------
@@ -225,6 +375,16 @@ enum Func {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominals,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
 }
 
 impl Func {
@@ -258,13 +418,106 @@ impl Func {
             Func::GetIntegerStatus => "fmi2GetIntegerStatus",
             Func::GetBooleanStatus => "fmi2GetBooleanStatus",
             Func::GetStringStatus => "fmi2GetStringStatus",
+            Func::SetTime => "fmi2SetTime",
+            Func::SetContinuousStates => "fmi2SetContinuousStates",
+            Func::GetDerivatives => "fmi2GetDerivatives",
+            Func::GetEventIndicators => "fmi2GetEventIndicators",
+            Func::GetContinuousStates => "fmi2GetContinuousStates",
+            Func::GetNominals => "fmi2GetNominalsOfContinuousStates",
+            Func::EnterEventMode => "fmi2EnterEventMode",
+            Func::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Func::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Func::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
         }
+    }
+
+    /// Whether the function is one of Model Exchange only (`Some(true)`), of Co-Simulation
+    /// only (`Some(false)`), or of both (`None`).
+    fn model_exchange_only(self) -> Option<bool> {
+        match self {
+            Func::SetInputDerivatives
+            | Func::GetOutputDerivatives
+            | Func::DoStep
+            | Func::CancelStep
+            | Func::GetStatus
+            | Func::GetRealStatus
+            | Func::GetIntegerStatus
+            | Func::GetBooleanStatus
+            | Func::GetStringStatus => Some(false),
+            Func::SetTime
+            | Func::SetContinuousStates
+            | Func::GetDerivatives
+            | Func::GetEventIndicators
+            | Func::GetContinuousStates
+            | Func::GetNominals
+            | Func::EnterEventMode
+            | Func::NewDiscreteStates
+            | Func::EnterContinuousTimeMode
+            | Func::CompletedIntegratorStep => Some(true),
+            _ => None,
+        }
+    }
+}
+
+/// May `f` be called in state `s` of an instance of type `ty` (a function of the other type
+/// never)?
+fn allowed(f: Func, s: MachineState, ty: FmuType) -> bool {
+    match (ty, f.model_exchange_only()) {
+        (FmuType::CoSimulation, Some(true)) | (FmuType::ModelExchange, Some(false)) => false,
+        (FmuType::CoSimulation, _) => allowed_cs(f, s),
+        (FmuType::ModelExchange, _) => allowed_me(f, s),
+    }
+}
+
+/// FMI 2.0 section 3.2.3, Model Exchange: may `f` be called in state `s`? Deviations of the
+/// layer that the standard permits are marked.
+fn allowed_me(f: Func, s: MachineState) -> bool {
+    use MachineState::*;
+    let not_fatal = s != Fatal;
+    match f {
+        Func::SetDebugLogging
+        | Func::Reset
+        | Func::GetState
+        | Func::SetState
+        | Func::Serialize
+        | Func::Deserialize
+        | Func::GetReal
+        | Func::GetInteger
+        | Func::GetBoolean
+        | Func::GetString => not_fatal,
+        // The layer answers the nominals in every state but fatal (they are fixed).
+        Func::GetNominals => not_fatal,
+        Func::SetupExperiment | Func::EnterInit => s == Instantiated,
+        Func::ExitInit => s == InitializationMode,
+        Func::Terminate | Func::EnterEventMode | Func::SetTime => {
+            matches!(s, EventMode | ContinuousTimeMode)
+        }
+        Func::SetReal => matches!(
+            s,
+            Instantiated | InitializationMode | EventMode | ContinuousTimeMode
+        ),
+        // Discrete variables change at events only.
+        Func::SetInteger | Func::SetBoolean | Func::SetString => {
+            matches!(s, Instantiated | InitializationMode | EventMode)
+        }
+        // The standard also allows `error`; the layer refuses there (documented in machine.rs).
+        Func::Directional => matches!(
+            s,
+            InitializationMode | EventMode | ContinuousTimeMode | Terminated
+        ),
+        Func::NewDiscreteStates | Func::EnterContinuousTimeMode => s == EventMode,
+        Func::SetContinuousStates | Func::CompletedIntegratorStep => s == ContinuousTimeMode,
+        Func::GetDerivatives | Func::GetEventIndicators | Func::GetContinuousStates => matches!(
+            s,
+            InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error
+        ),
+        _ => false,
     }
 }
 
 /// FMI 2.0 section 4.2.4, Co-Simulation: may `f` be called in state `s`? Deviations of the
 /// layer that the standard permits are marked.
-fn allowed(f: Func, s: MachineState) -> bool {
+fn allowed_cs(f: Func, s: MachineState) -> bool {
     use MachineState::*;
     let not_fatal = s != Fatal;
     match f {
@@ -301,25 +554,33 @@ fn allowed(f: Func, s: MachineState) -> bool {
         | Func::GetIntegerStatus
         | Func::GetBooleanStatus
         | Func::GetStringStatus => matches!(s, StepComplete | StepFailed | Terminated),
+        _ => false,
     }
 }
 
 /// The variable of base type `ty` with value reference `vr`.
-fn find(ty: VarType, vr: u32) -> Option<&'static VarInfo> {
-    VARS.iter().find(|v| v.ty == ty && v.vr == vr)
+fn find<M: Fmi2Model>(ty: VarType, vr: u32) -> Option<&'static VarInfo> {
+    M::VARIABLES.iter().find(|v| v.ty == ty && v.vr == vr)
 }
 
-/// May `v` be set in `s` (FMI 2.0 section 4.2.4, the footnotes of `fmi2SetXXX`)?
+/// May `v` be set in `s` (FMI 2.0 sections 3.2.3 and 4.2.4, the footnotes of `fmi2SetXXX`)?
+/// After initialization (stepComplete, eventMode) only inputs and tunable parameters, in
+/// continuousTimeMode only inputs.
 fn settable(v: &VarInfo, s: MachineState) -> bool {
     use MachineState::*;
-    if !matches!(s, Instantiated | InitializationMode | StepComplete) {
+    if !matches!(
+        s,
+        Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode
+    ) {
         return false;
     }
     match v.causality {
         Causality::Input => true,
-        Causality::Parameter => {
-            v.variability == Variability::Tunable || matches!(s, Instantiated | InitializationMode)
-        }
+        Causality::Parameter => match s {
+            Instantiated | InitializationMode => true,
+            ContinuousTimeMode => false,
+            _ => v.variability == Variability::Tunable,
+        },
         _ => false,
     }
 }
@@ -347,16 +608,6 @@ enum Next {
     Step,
 }
 
-fn status_index(s: Status) -> usize {
-    match s {
-        Status::Ok => 0,
-        Status::Warning => 1,
-        Status::Discard => 2,
-        Status::Error => 3,
-        Status::Fatal => 4,
-    }
-}
-
 fn state_index(s: MachineState) -> usize {
     MachineState::ALL.iter().position(|x| *x == s).unwrap_or(0)
 }
@@ -371,30 +622,33 @@ const STATUS_KINDS: [sys::fmi2StatusKind; 4] = [
 // -------------------------------------------------------------------------------------------
 // The runner
 
-struct Runner<'a> {
+struct Runner<'a, M: Fmi2Model> {
+    ty: FmuType,
     src: Source<'a>,
-    inst: Fmu,
-    saved: Vec<FmuState<ValveFmu>>,
+    inst: Instance<M>,
+    saved: Vec<FmuState<M>>,
     history: VecDeque<String>,
     limits: Limits,
     summary: Summary,
 }
 
-fn new_instance(logging_on: bool) -> Fmu {
-    Fmu::new_with_memory_log("seq", <ValveFmu as Fmi2Model>::GUID, None, logging_on)
-        .unwrap_or_else(|log| panic!("instantiating the valve failed: {log:?}"))
+fn new_instance<M: Fmi2Model>(ty: FmuType, logging_on: bool) -> Instance<M> {
+    Instance::with_memory_log(ty, "seq", M::GUID, None, logging_on)
+        .unwrap_or_else(|log| panic!("instantiating {} failed: {log:?}", M::MODEL_IDENTIFIER))
 }
 
-fn real_outputs() -> impl Iterator<Item = &'static VarInfo> {
-    VARS.iter()
+fn real_outputs<M: Fmi2Model>() -> impl Iterator<Item = &'static VarInfo> {
+    M::VARIABLES
+        .iter()
         .filter(|v| v.ty == VarType::Real && v.causality == Causality::Output)
 }
 
-impl<'a> Runner<'a> {
-    fn new(data: &'a [u8], limits: Limits) -> Self {
+impl<'a, M: Fmi2Model> Runner<'a, M> {
+    fn new(ty: FmuType, data: &'a [u8], limits: Limits) -> Self {
         Runner {
+            ty,
             src: Source { data, at: 0 },
-            inst: new_instance(false),
+            inst: new_instance::<M>(ty, false),
             saved: Vec::new(),
             history: VecDeque::new(),
             limits,
@@ -424,9 +678,28 @@ impl<'a> Runner<'a> {
         f: Func,
         desc: String,
         refused: bool,
-        body: impl FnOnce(&mut Fmu) -> Status,
+        body: impl FnOnce(&mut Instance<M>) -> Status,
     ) -> Status {
         self.call(f, desc, refused, Next::Same, body)
+    }
+
+    /// [`Self::same`] for a call that returns a value on success: the status and the value.
+    fn same_with<T>(
+        &mut self,
+        f: Func,
+        desc: String,
+        refused: bool,
+        body: impl FnOnce(&mut Instance<M>) -> Result<T, Status>,
+    ) -> (Status, Option<T>) {
+        let mut got = None;
+        let status = self.same(f, desc, refused, |i| match body(i) {
+            Ok(x) => {
+                got = Some(x);
+                Status::Ok
+            }
+            Err(e) => e,
+        });
+        (status, got)
     }
 
     /// Runs one API call `body` of function `f` with all per-call checks. `refused`: the
@@ -437,7 +710,7 @@ impl<'a> Runner<'a> {
         desc: String,
         refused: bool,
         next: Next,
-        body: impl FnOnce(&mut Fmu) -> Status,
+        body: impl FnOnce(&mut Instance<M>) -> Status,
     ) -> Status {
         let before = self.inst.machine_state();
         // Refused setters and steps, and discarded steps, must leave the model as it was.
@@ -464,7 +737,8 @@ impl<'a> Runner<'a> {
             .expect("pushed above")
             .push_str(&format!(" -> {status} ({took:?})"));
         self.summary.calls += 1;
-        self.summary.by_status[status_index(status)] += 1;
+        // The variants are in the order of `by_status`.
+        self.summary.by_status[status as usize] += 1;
         self.summary.by_state[state_index(before)] += 1;
         self.summary.max_call = self.summary.max_call.max(took);
 
@@ -477,7 +751,7 @@ impl<'a> Runner<'a> {
         if status == Status::Fatal {
             self.violated(&format!("fmi2Fatal; log {log:?}"));
         }
-        let may = allowed(f, before);
+        let may = allowed(f, before, self.ty);
         if !may || refused {
             if status != Status::Error {
                 self.violated(&format!(
@@ -489,7 +763,8 @@ impl<'a> Runner<'a> {
                     }
                 ));
             }
-            if !may && f != Func::CancelStep {
+            let own_type = f.model_exchange_only() != Some(self.ty == FmuType::CoSimulation);
+            if !may && f != Func::CancelStep && own_type {
                 let needle = format!("not allowed in state {}", before.name());
                 if !log.iter().any(|r| r.message.contains(&needle)) {
                     self.violated(&format!("no log saying \"{needle}\": {log:?}"));
@@ -561,11 +836,11 @@ impl<'a> Runner<'a> {
     fn pick_vr(&mut self) -> u32 {
         let b = self.src.u8();
         match b {
-            0..=239 => VARS[b as usize % VARS.len()].vr,
+            0..=239 => M::VARIABLES[b as usize % M::VARIABLES.len()].vr,
             240..=247 => self.src.u32(),
             248 => 0,
             249 => u32::MAX,
-            _ => VARS.iter().map(|v| v.vr).max().unwrap_or(0) + 1,
+            _ => M::VARIABLES.iter().map(|v| v.vr).max().unwrap_or(0) + 1,
         }
     }
 
@@ -636,19 +911,31 @@ impl<'a> Runner<'a> {
         }
     }
 
-    /// A valid value for an input: pressures 0..30 MPa (absolute, mostly above atmosphere),
-    /// opening 0..4 mm.
+    /// A valid value for an input: a pressure (Pa, from zero absolute) mostly above
+    /// atmospheric, up to 30 MPa over it; else inside its declared range, within four nominals
+    /// of zero on an unbounded side.
     fn input_value(&mut self, vr: u32) -> f64 {
+        const P_ATM: f64 = 101_325.0;
         let f = self.src.frac();
-        let v = find(VarType::Real, vr).expect("an input");
-        if v.max < 1.0 {
-            v.min + (v.max - v.min) * f
-        } else {
+        let v = find::<M>(VarType::Real, vr).expect("an input");
+        if v.unit == "Pa" && v.min <= P_ATM {
             match self.src.u8() % 8 {
                 0 => v.min,
-                1 => pc_flow_control_valve::model::scenario::P_ATM,
-                _ => pc_flow_control_valve::model::scenario::P_ATM + 30e6 * f,
+                1 => P_ATM,
+                _ => P_ATM + 30e6_f64.min(v.max - P_ATM) * f,
             }
+        } else {
+            let lo = if v.min.is_finite() {
+                v.min
+            } else {
+                -4.0 * v.nominal
+            };
+            let hi = if v.max.is_finite() {
+                v.max
+            } else {
+                4.0 * v.nominal
+            };
+            lo + (hi - lo) * f
         }
     }
 
@@ -667,7 +954,8 @@ impl<'a> Runner<'a> {
     }
 
     fn inputs() -> Vec<u32> {
-        VARS.iter()
+        M::VARIABLES
+            .iter()
             .filter(|v| v.causality == Causality::Input)
             .map(|v| v.vr)
             .collect()
@@ -709,6 +997,8 @@ impl<'a> Runner<'a> {
             11 => self.set_boolean(),
             12 => self.get_boolean(),
             13 => self.strings(),
+            14 if self.ty == FmuType::ModelExchange => self.me_any(),
+            15..=17 | 29 | 31 if self.ty == FmuType::ModelExchange => self.me_step(),
             14 => self.do_step_any(),
             15..=17 => {
                 let h = self.step_size();
@@ -804,7 +1094,10 @@ impl<'a> Runner<'a> {
             Func::ExitInit,
             "fmi2ExitInitializationMode".into(),
             false,
-            Next::To(MachineState::StepComplete),
+            Next::To(match self.ty {
+                FmuType::CoSimulation => MachineState::StepComplete,
+                FmuType::ModelExchange => MachineState::EventMode,
+            }),
             |i| i.exit_initialization_mode(),
         )
     }
@@ -831,8 +1124,198 @@ impl<'a> Runner<'a> {
                 |i| i.set_real(&[vr], &[x]),
             );
         }
-        if self.enter() == Status::Ok {
-            self.exit();
+        if self.enter() == Status::Ok
+            && self.exit() == Status::Ok
+            && self.ty == FmuType::ModelExchange
+        {
+            self.enter_continuous_time();
+        }
+    }
+
+    // ---------------------------------------------------------------------------------------
+    // Model Exchange
+
+    /// From eventMode: event iteration until no new discrete states are needed (at most 10
+    /// rounds), then continuousTimeMode.
+    fn enter_continuous_time(&mut self) {
+        for _ in 0..10 {
+            match self.new_discrete_states() {
+                Some(info) if info.new_discrete_states_needed => {}
+                Some(_) => break,
+                None => return,
+            }
+        }
+        self.call(
+            Func::EnterContinuousTimeMode,
+            "fmi2EnterContinuousTimeMode".into(),
+            false,
+            Next::To(MachineState::ContinuousTimeMode),
+            |i| i.enter_continuous_time_mode(),
+        );
+    }
+
+    fn new_discrete_states(&mut self) -> Option<fmi2_cs::EventInfo> {
+        let (_, info) = self.same_with(
+            Func::NewDiscreteStates,
+            "fmi2NewDiscreteStates".into(),
+            false,
+            |i| i.new_discrete_states(),
+        );
+        info
+    }
+
+    /// An array getter of Model Exchange (`f` one of them) with `n` values, `n` the right size
+    /// or not; the values if OK (all finite, property 6).
+    fn me_array(&mut self, f: Func, n: usize) -> Option<Vec<f64>> {
+        let right = match f {
+            Func::GetEventIndicators => M::N_EVENT_INDICATORS,
+            _ => M::N_STATES,
+        };
+        let mut v = vec![0.0; n];
+        let status = self.same(
+            f,
+            format!("{}({n} values)", f.c_name()),
+            n != right,
+            |i| match f {
+                Func::GetDerivatives => i.get_derivatives(&mut v),
+                Func::GetEventIndicators => i.get_event_indicators(&mut v),
+                Func::GetContinuousStates => i.get_continuous_states(&mut v),
+                _ => i.get_nominals_of_continuous_states(&mut v),
+            },
+        );
+        (status == Status::Ok).then(|| {
+            self.check_finite(f.c_name(), &v);
+            v
+        })
+    }
+
+    /// A Model Exchange call with arguments from the program, valid or not.
+    fn me_any(&mut self) {
+        let nx = M::N_STATES;
+        match self.src.u8() % 8 {
+            0 => {
+                // Time going back is refused, but from which time on (the last accepted
+                // point, which a restored state moves) is the layer's; `me_checks.rs` checks
+                // it. Here only a time that is no number must be refused.
+                let t = self.real_value(None);
+                self.same(
+                    Func::SetTime,
+                    format!("fmi2SetTime({t:?})"),
+                    !t.is_finite(),
+                    |i| i.set_time(t),
+                );
+            }
+            1 => {
+                let n = if self.src.u8().is_multiple_of(8) {
+                    nx + 1
+                } else {
+                    nx
+                };
+                let x: Vec<f64> = (0..n).map(|_| self.real_value(None)).collect();
+                let refused = n != nx || x.iter().any(|v| !v.is_finite());
+                self.same(
+                    Func::SetContinuousStates,
+                    format!("fmi2SetContinuousStates({x:?})"),
+                    refused,
+                    |i| i.set_continuous_states(&x),
+                );
+            }
+            2..=5 => {
+                let f = [
+                    Func::GetDerivatives,
+                    Func::GetEventIndicators,
+                    Func::GetContinuousStates,
+                    Func::GetNominals,
+                ][usize::from(self.src.u8() % 4)];
+                let right = if f == Func::GetEventIndicators {
+                    M::N_EVENT_INDICATORS
+                } else {
+                    nx
+                };
+                let n = if self.src.u8().is_multiple_of(8) {
+                    right + 1
+                } else {
+                    right
+                };
+                self.me_array(f, n);
+            }
+            6 => {
+                self.call(
+                    Func::EnterEventMode,
+                    "fmi2EnterEventMode".into(),
+                    false,
+                    Next::To(MachineState::EventMode),
+                    |i| i.enter_event_mode(),
+                );
+            }
+            _ => {
+                if self.inst.machine_state() == MachineState::EventMode {
+                    self.enter_continuous_time();
+                } else {
+                    self.new_discrete_states();
+                }
+            }
+        }
+    }
+
+    /// One step of an importer's explicit Euler integrator: time and states advanced along the
+    /// derivatives, the completed step, and the event iteration the FMU asks for or an event
+    /// indicator's sign change calls for.
+    fn me_step(&mut self) {
+        if self.inst.machine_state() == MachineState::EventMode {
+            self.enter_continuous_time();
+        }
+        let h = self.step_size() * 1e-2;
+        let (Some(x), Some(dx), Some(z0)) = (
+            self.me_array(Func::GetContinuousStates, M::N_STATES),
+            self.me_array(Func::GetDerivatives, M::N_STATES),
+            self.me_array(Func::GetEventIndicators, M::N_EVENT_INDICATORS),
+        ) else {
+            return;
+        };
+        let t = self.inst.time() + h;
+        if self.same(Func::SetTime, format!("fmi2SetTime({t:?})"), false, |i| {
+            i.set_time(t)
+        }) != Status::Ok
+        {
+            return;
+        }
+        let x1: Vec<f64> = x.iter().zip(&dx).map(|(x, d)| x + h * d).collect();
+        let refused = x1.iter().any(|v| !v.is_finite());
+        if self.same(
+            Func::SetContinuousStates,
+            format!("fmi2SetContinuousStates({x1:?})"),
+            refused,
+            |i| i.set_continuous_states(&x1),
+        ) != Status::Ok
+        {
+            return;
+        }
+        let Some(z1) = self.me_array(Func::GetEventIndicators, M::N_EVENT_INDICATORS) else {
+            return;
+        };
+        let (status, enter) = self.same_with(
+            Func::CompletedIntegratorStep,
+            "fmi2CompletedIntegratorStep(true)".into(),
+            false,
+            |i| i.completed_integrator_step(true),
+        );
+        if status != Status::Ok {
+            return;
+        }
+        self.summary.steps_ok += 1;
+        let crossed = z0.iter().zip(&z1).any(|(a, b)| (*a > 0.0) != (*b > 0.0));
+        if enter == Some(true) || crossed {
+            let st = self.call(
+                Func::EnterEventMode,
+                "fmi2EnterEventMode".into(),
+                false,
+                Next::To(MachineState::EventMode),
+                |i| i.enter_event_mode(),
+            );
+            if st == Status::Ok {
+                self.enter_continuous_time();
+            }
         }
     }
 
@@ -844,7 +1327,7 @@ impl<'a> Runner<'a> {
         let mut refused = false;
         for _ in 0..n {
             let vr = self.pick_vr();
-            let v = find(VarType::Real, vr);
+            let v = find::<M>(VarType::Real, vr);
             let x = self.real_value(v);
             refused |= v.is_none_or(|v| !settable(v, state) || !in_range(v, x));
             vrs.push(vr);
@@ -864,7 +1347,7 @@ impl<'a> Runner<'a> {
 
     fn set_input(&mut self) {
         let vr = self.pick_from(&Self::inputs());
-        let v = find(VarType::Real, vr);
+        let v = find::<M>(VarType::Real, vr);
         let x = match v {
             Some(v) if v.causality == Causality::Input => self.input_value(vr),
             _ => self.real_value(v),
@@ -885,7 +1368,7 @@ impl<'a> Runner<'a> {
         let vrs: Vec<u32> = (0..n).map(|_| self.pick_vr()).collect();
         let refused = vrs
             .iter()
-            .any(|&vr| find(VarType::Real, vr).is_none_or(|v| !readable(v, state)));
+            .any(|&vr| find::<M>(VarType::Real, vr).is_none_or(|v| !readable(v, state)));
         let mut values = vec![0.0; n];
         let status = self.same(
             Func::GetReal,
@@ -900,7 +1383,7 @@ impl<'a> Runner<'a> {
 
     /// Reads all Real outputs; returns them if that succeeded.
     fn read_outputs(&mut self, desc: &str) -> Option<Vec<f64>> {
-        let vrs: Vec<u32> = real_outputs().map(|v| v.vr).collect();
+        let vrs: Vec<u32> = real_outputs::<M>().map(|v| v.vr).collect();
         let mut values = vec![0.0; vrs.len()];
         let refused = self.inst.machine_state() == MachineState::Instantiated;
         let status = self.same(Func::GetReal, desc.to_owned(), refused, |i| {
@@ -923,75 +1406,89 @@ impl<'a> Runner<'a> {
         }
     }
 
-    fn set_integer(&mut self) {
-        let vr = self.pick_vr();
-        let x = self.int_value();
-        let v = find(VarType::Integer, vr);
+    /// `fmi2Set<type>` of one variable `vr` of base type `ty` to `x`; refused unless settable
+    /// now and `fits` its range.
+    fn set_one<T: Copy + std::fmt::Display>(
+        &mut self,
+        f: Func,
+        ty: VarType,
+        (vr, x): (u32, T),
+        fits: impl Fn(&VarInfo) -> bool,
+        set: impl FnOnce(&mut Instance<M>, u32, T) -> Status,
+    ) {
         let state = self.inst.machine_state();
-        let refused = v.is_none_or(|v| {
-            !(settable(v, state) && f64::from(x) >= v.min && f64::from(x) <= v.max)
+        let refused = find::<M>(ty, vr).is_none_or(|v| !(settable(v, state) && fits(v)));
+        self.same(f, format!("{}(vr {vr} = {x})", f.c_name()), refused, |i| {
+            set(i, vr, x)
         });
-        self.same(
-            Func::SetInteger,
-            format!("fmi2SetInteger(vr {vr} = {x})"),
-            refused,
-            |i| i.set_integer(&[vr], &[x]),
-        );
+    }
+
+    /// `fmi2Get<type>` of one variable picked of base type `ty`; the variable and its value if
+    /// the call succeeded.
+    fn get_one<T: Copy + Default>(
+        &mut self,
+        f: Func,
+        ty: VarType,
+        get: impl FnOnce(&mut Instance<M>, u32, &mut T) -> Status,
+    ) -> Option<(&'static VarInfo, T)> {
+        let vr = self.pick_vr();
+        let state = self.inst.machine_state();
+        let v = find::<M>(ty, vr);
+        let refused = v.is_none_or(|v| !readable(v, state));
+        let mut x = T::default();
+        let status = self.same(f, format!("{}(vr {vr})", f.c_name()), refused, |i| {
+            get(i, vr, &mut x)
+        });
+        v.filter(|_| status == Status::Ok).map(|v| (v, x))
+    }
+
+    fn set_integer(&mut self) {
+        let arg = (self.pick_vr(), self.int_value());
+        let fits = |v: &VarInfo| f64::from(arg.1) >= v.min && f64::from(arg.1) <= v.max;
+        self.set_one(Func::SetInteger, VarType::Integer, arg, fits, |i, vr, x| {
+            i.set_integer(&[vr], &[x])
+        });
     }
 
     fn get_integer(&mut self) {
-        let vr = self.pick_vr();
-        let state = self.inst.machine_state();
-        let refused = find(VarType::Integer, vr).is_none_or(|v| !readable(v, state));
-        let mut x = [0];
-        let status = self.same(
-            Func::GetInteger,
-            format!("fmi2GetInteger(vr {vr})"),
-            refused,
-            |i| i.get_integer(&[vr], &mut x),
-        );
-        if status == Status::Ok
-            && let Some(v) = find(VarType::Integer, vr)
-            && !(f64::from(x[0]) >= v.min && f64::from(x[0]) <= v.max)
+        let read = self.get_one(Func::GetInteger, VarType::Integer, |i, vr, x: &mut i32| {
+            i.get_integer(&[vr], std::slice::from_mut(x))
+        });
+        if let Some((v, x)) = read
+            && !(f64::from(x) >= v.min && f64::from(x) <= v.max)
         {
             self.violated(&format!(
-                "{} = {} is outside [{}, {}]",
-                v.name, x[0], v.min, v.max
+                "{} = {x} is outside [{}, {}]",
+                v.name, v.min, v.max
             ));
         }
     }
 
     fn set_boolean(&mut self) {
-        let vr = self.pick_vr();
-        let x = self.src.bool();
-        let state = self.inst.machine_state();
-        let refused = find(VarType::Boolean, vr).is_none_or(|v| !settable(v, state));
-        self.same(
+        let arg = (self.pick_vr(), self.src.bool());
+        self.set_one(
             Func::SetBoolean,
-            format!("fmi2SetBoolean(vr {vr} = {x})"),
-            refused,
-            |i| i.set_boolean(&[vr], &[x]),
+            VarType::Boolean,
+            arg,
+            |_| true,
+            |i, vr, x| i.set_boolean(&[vr], &[x]),
         );
     }
 
     fn get_boolean(&mut self) {
-        let vr = self.pick_vr();
-        let state = self.inst.machine_state();
-        let refused = find(VarType::Boolean, vr).is_none_or(|v| !readable(v, state));
-        let mut x = [false];
-        self.same(
-            Func::GetBoolean,
-            format!("fmi2GetBoolean(vr {vr})"),
-            refused,
-            |i| i.get_boolean(&[vr], &mut x),
-        );
+        self.get_one(Func::GetBoolean, VarType::Boolean, |i, vr, x: &mut bool| {
+            i.get_boolean(&[vr], std::slice::from_mut(x))
+        });
     }
 
-    /// The valve has no String variables: any value reference is refused, none is fine.
+    /// No FMU of the workspace has String variables: any value reference is refused, none is
+    /// fine.
     fn strings(&mut self) {
         let n = self.src.u8() as usize % 2;
         let vrs: Vec<u32> = (0..n).map(|_| self.pick_vr()).collect();
-        let refused = vrs.iter().any(|&vr| find(VarType::String, vr).is_none());
+        let refused = vrs
+            .iter()
+            .any(|&vr| find::<M>(VarType::String, vr).is_none());
         if self.src.bool() {
             let values = vec!["x"; n];
             self.same(
@@ -1084,25 +1581,15 @@ impl<'a> Runner<'a> {
     }
 
     fn get_state(&mut self) {
-        let mut got = None;
-        self.same(
-            Func::GetState,
-            "fmi2GetFMUstate".into(),
-            false,
-            |i| match i.get_fmu_state() {
-                Ok(s) => {
-                    got = Some(s);
-                    Status::Ok
-                }
-                Err(e) => e,
-            },
-        );
+        let (_, got) = self.same_with(Func::GetState, "fmi2GetFMUstate".into(), false, |i| {
+            i.get_fmu_state()
+        });
         if let Some(s) = got {
             self.keep(s);
         }
     }
 
-    fn keep(&mut self, s: FmuState<ValveFmu>) {
+    fn keep(&mut self, s: FmuState<M>) {
         if self.saved.len() < self.limits.max_states {
             self.saved.push(s);
         } else {
@@ -1137,34 +1624,20 @@ impl<'a> Runner<'a> {
         }
         let k = self.src.u8() as usize % self.saved.len();
         let s = self.saved[k].clone();
-        let mut bytes = Vec::new();
-        let status = self.same(
+        let (_, bytes) = self.same_with(
             Func::Serialize,
             format!("fmi2SerializeFMUstate(#{k})"),
             false,
-            |i| match i.serialize_fmu_state(&s) {
-                Ok(b) => {
-                    bytes = b;
-                    Status::Ok
-                }
-                Err(e) => e,
-            },
+            |i| i.serialize_fmu_state(&s),
         );
-        if status != Status::Ok {
+        let Some(bytes) = bytes else {
             return;
-        }
-        let mut back = None;
-        let status = self.same(
+        };
+        let (status, back) = self.same_with(
             Func::Deserialize,
             format!("fmi2DeSerializeFMUstate({} genuine bytes)", bytes.len()),
             false,
-            |i| match i.deserialize_fmu_state(&bytes) {
-                Ok(s) => {
-                    back = Some(s);
-                    Status::Ok
-                }
-                Err(e) => e,
-            },
+            |i| i.deserialize_fmu_state(&bytes),
         );
         let Some(back) = back else {
             let log = self.inst.take_log();
@@ -1217,18 +1690,11 @@ impl<'a> Runner<'a> {
     fn deserialize_raw(&mut self) {
         let n = self.src.u8() as usize;
         let bytes = self.src.bytes(n).to_vec();
-        let mut got = None;
-        let status = self.same(
+        let (status, got) = self.same_with(
             Func::Deserialize,
             format!("fmi2DeSerializeFMUstate({} program bytes)", bytes.len()),
             false,
-            |i| match i.deserialize_fmu_state(&bytes) {
-                Ok(s) => {
-                    got = Some(s);
-                    Status::Ok
-                }
-                Err(e) => e,
-            },
+            |i| i.deserialize_fmu_state(&bytes),
         );
         if let Some(s) = got {
             self.keep(s);
@@ -1239,7 +1705,7 @@ impl<'a> Runner<'a> {
 
     fn debug_logging(&mut self) {
         let on = self.src.bool();
-        let all = fmi2_cs::all_categories(<ValveFmu as Fmi2Model>::LOG_CATEGORIES);
+        let all = fmi2_cs::all_categories(M::LOG_CATEGORIES);
         let n = self.src.u8() as usize % 3;
         let mut cats: Vec<&str> = Vec::new();
         let mut refused = false;
@@ -1261,7 +1727,7 @@ impl<'a> Runner<'a> {
     }
 
     fn directional(&mut self) {
-        let outputs: Vec<u32> = real_outputs().map(|v| v.vr).collect();
+        let outputs: Vec<u32> = real_outputs::<M>().map(|v| v.vr).collect();
         let inputs = Self::inputs();
         let state = self.inst.machine_state();
         let nu = 1 + self.src.u8() as usize % 3;
@@ -1278,7 +1744,7 @@ impl<'a> Runner<'a> {
             })
             .collect();
         let bad_unknown = unknowns.iter().any(|&vr| {
-            find(VarType::Real, vr).is_none_or(|v| {
+            find::<M>(VarType::Real, vr).is_none_or(|v| {
                 !matches!(
                     v.causality,
                     Causality::Output | Causality::CalculatedParameter | Causality::Local
@@ -1287,12 +1753,15 @@ impl<'a> Runner<'a> {
         });
         let bad_known = knowns.iter().zip(&seeds).any(|(&vr, s)| {
             !s.is_finite()
-                || find(VarType::Real, vr).is_none_or(|v| match v.causality {
+                || find::<M>(VarType::Real, vr).is_none_or(|v| match v.causality {
                     Causality::Input => false,
                     Causality::Parameter => {
                         v.variability != Variability::Tunable
                             && state != MachineState::InitializationMode
                     }
+                    // In Model Exchange the continuous states (locals or outputs) are knowns
+                    // too; this oracle does not know which are states, so either answer goes.
+                    Causality::Local | Causality::Output => self.ty == FmuType::CoSimulation,
                     _ => true,
                 })
         });
@@ -1318,7 +1787,7 @@ impl<'a> Runner<'a> {
         for _ in 0..n {
             let vr = self.pick_from(&inputs);
             let order = [1, 2, 1, 1, 2, 0, 3, -1][self.src.u8() as usize % 8];
-            let v = find(VarType::Real, vr);
+            let v = find::<M>(VarType::Real, vr);
             let x = match v {
                 Some(v) if v.causality == Causality::Input && self.src.u8() < 200 => {
                     // A rate that can take the input across its range within 1 ms to 10 s.
@@ -1348,14 +1817,14 @@ impl<'a> Runner<'a> {
     }
 
     fn get_output_derivatives(&mut self) {
-        let outputs: Vec<u32> = real_outputs().map(|v| v.vr).collect();
+        let outputs: Vec<u32> = real_outputs::<M>().map(|v| v.vr).collect();
         let n = 1 + self.src.u8() as usize % 3;
         let vrs: Vec<u32> = (0..n).map(|_| self.pick_from(&outputs)).collect();
         let orders: Vec<i32> = (0..n)
             .map(|_| [1, 1, 1, 2, 0][self.src.u8() as usize % 5])
             .collect();
         let refused = vrs.iter().zip(&orders).any(|(&vr, &o)| {
-            o < 1 || find(VarType::Real, vr).is_none_or(|v| v.causality != Causality::Output)
+            o < 1 || find::<M>(VarType::Real, vr).is_none_or(|v| v.causality != Causality::Output)
         });
         let mut out = vec![0.0; n];
         let status = self.same(
@@ -1404,7 +1873,7 @@ impl<'a> Runner<'a> {
                 )
                 | (Func::GetBooleanStatus, sys::fmi2StatusKind_fmi2Terminated)
         );
-        if allowed(f, before) {
+        if allowed(f, before, self.ty) {
             let want = if supported {
                 Status::Ok
             } else {
@@ -1463,12 +1932,12 @@ impl<'a> Runner<'a> {
         let good = !self.src.u8().is_multiple_of(4);
         let logging = self.src.bool();
         let guid = if good {
-            <ValveFmu as Fmi2Model>::GUID.to_owned()
+            M::GUID.to_owned()
         } else {
             "{00000000-0000-0000-0000-000000000000}".to_owned()
         };
         self.remember(format!("fmi2Instantiate(guid {guid}, loggingOn {logging})"));
-        match Fmu::new_with_memory_log("seq", &guid, None, logging) {
+        match Instance::<M>::with_memory_log(self.ty, "seq", &guid, None, logging) {
             Ok(i) if good => self.inst = i,
             Ok(_) => self.violated("a wrong GUID was accepted"),
             Err(log) if good => self.violated(&format!("instantiation failed: {log:?}")),
