@@ -2,6 +2,29 @@
 //! with `#[path]`): its committed `modelDescription.xml` is the derivation of its model's
 //! (`q_type::description`). With `BLESS=1` the test rewrites the file first.
 
+/// The test of a variant crate: `variant_description_test!(base_identifier, base_path, PORTS,
+/// [port descriptions])`. The variant's identifier is the base's with `Q` appended and its
+/// crate directory is the package name, as for every `fmus/*-q` crate.
+#[allow(unused_macros)]
+macro_rules! variant_description_test {
+    ($base:literal, $base_path:literal, $ports:expr, [$($port_description:literal),* $(,)?]) => {
+        #[test]
+        fn model_description_is_derived_from_the_models() {
+            variant_checks::committed_description_is_derived(
+                env!("CARGO_MANIFEST_DIR"),
+                &q_type::description::Variant {
+                    base_identifier: $base,
+                    identifier: concat!($base, "Q"),
+                    base_path: $base_path,
+                    crate_dir: env!("CARGO_PKG_NAME"),
+                    ports: $ports,
+                    port_descriptions: &[$($port_description),*],
+                },
+            );
+        }
+    };
+}
+
 use q_type::description::{Variant, derive};
 
 /// Derives the description of `variant` from the model's file (`variant.base_path`, relative to
