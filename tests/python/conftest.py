@@ -177,6 +177,15 @@ class Valve:
     def seek(self, position: tuple[int, float]) -> None:
         self.n, self.t = position
 
+    def save(self) -> tuple[object, tuple[int, float]]:
+        """The FMU state (fmi2GetFMUstate) and where the instance is in time, for `restore`."""
+        return self.slave.getFMUstate(), self.position()
+
+    def restore(self, state, position: tuple[int, float]) -> None:
+        """Sets an FMU state (fmi2SetFMUstate) and the time it was taken at."""
+        self.slave.setFMUstate(state)
+        self.seek(position)
+
     def step(self, h: float) -> None:
         """One doStep from the current communication point (fmpy raises on error status)."""
         self.slave.doStep(currentCommunicationPoint=self.t, communicationStepSize=h)

@@ -59,16 +59,14 @@ def test_bad_call_is_an_error_and_the_instance_recovers(
     v = fig6_valve(f"bad_{bad}")
     before = run_fig6_steps(v, STEPS_BEFORE)
     assert before == reference[:STEPS_BEFORE]
-    state = v.slave.getFMUstate()
-    mark = v.position()
+    state, mark = v.save()
 
     with pytest.raises(FMICallException) as e:
         BAD_CALLS[bad](v, fig6.STEP)
     assert e.value.status == FMI2_ERROR, f"{bad}: status {e.value.status}, expected fmi2Error"
 
     if recovery == "restore_state":
-        v.slave.setFMUstate(state)
-        v.seek(mark)
+        v.restore(state, mark)
         assert run_fig6_steps(v, STEPS_AFTER) == reference[STEPS_BEFORE:]
     else:
         v.slave.reset()

@@ -85,19 +85,16 @@ def test_reset_forgets_every_changed_value(make_valve, fig6, run_fig6_steps, mod
 def test_get_set_state_reproduces_the_following_steps(fig6_valve, run_fig6_steps):
     v = fig6_valve("state")
     run_fig6_steps(v, 5)  # 0.5 ms: in the middle of the transient after the rise
-    state = v.slave.getFMUstate()
-    mark = v.position()
+    state, mark = v.save()
     first = run_fig6_steps(v, 160)  # on past the fall at 15 ms
     # Somewhere else entirely, then back.
     v.set(p_u=OFF_PATH_P_U)
     v.step(1e-4)
-    v.slave.setFMUstate(state)
-    v.seek(mark)
+    v.restore(state, mark)
     second = run_fig6_steps(v, 160)
     assert second == first
     # The state can be set again (it is not consumed).
-    v.slave.setFMUstate(state)
-    v.seek(mark)
+    v.restore(state, mark)
     assert run_fig6_steps(v, 160) == first
     v.slave.freeFMUstate(state)
 
@@ -105,17 +102,15 @@ def test_get_set_state_reproduces_the_following_steps(fig6_valve, run_fig6_steps
 def test_state_restores_time_and_inputs(fig6_valve, run_fig6_steps, fig6):
     v = fig6_valve("time")
     run_fig6_steps(v, 10)
-    state = v.slave.getFMUstate()
-    mark = v.position()
+    state, mark = v.save()
     p_u_then = v.get("p_u")
     q_then = v.get("q_d")
     run_fig6_steps(v, 20)
     v.set(p_u=OFF_PATH_P_U)
-    v.slave.setFMUstate(state)
+    v.restore(state, mark)
     assert v.get("p_u") == p_u_then
     assert v.get("q_d") == q_then
     # The communication time is that of the state: stepping on from it is accepted.
-    v.seek(mark)
     v.step(fig6.STEP)
     v.slave.freeFMUstate(state)
 
@@ -123,8 +118,7 @@ def test_state_restores_time_and_inputs(fig6_valve, run_fig6_steps, fig6):
 def test_serialized_state_reproduces_the_following_steps(fig6_valve, run_fig6_steps, fig6):
     v = fig6_valve("ser")
     run_fig6_steps(v, 149)  # just before the fall
-    state = v.slave.getFMUstate()
-    mark = v.position()
+    state, mark = v.save()
     data = v.slave.serializeFMUstate(state)
     assert isinstance(data, bytes) and len(data) > 0
     assert v.slave.serializeFMUstate(state) == data, (
@@ -136,8 +130,7 @@ def test_serialized_state_reproduces_the_following_steps(fig6_valve, run_fig6_st
     # Same instance: after more steps, deserialize and restore.
     run_fig6_steps(v, 30)
     restored = v.slave.deSerializeFMUstate(data)
-    v.slave.setFMUstate(restored)
-    v.seek(mark)
+    v.restore(restored, mark)
     assert run_fig6_steps(v, 60) == first
     v.slave.freeFMUstate(restored)
 
@@ -145,8 +138,7 @@ def test_serialized_state_reproduces_the_following_steps(fig6_valve, run_fig6_st
 def test_serialized_state_moves_to_another_instance(fig6_valve, run_fig6_steps, make_valve):
     v = fig6_valve("from")
     run_fig6_steps(v, 40)
-    state = v.slave.getFMUstate()
-    mark = v.position()
+    state, mark = v.save()
     data = v.slave.serializeFMUstate(state)
     v.slave.freeFMUstate(state)
     first = run_fig6_steps(v, 50)
@@ -155,9 +147,8 @@ def test_serialized_state_moves_to_another_instance(fig6_valve, run_fig6_steps, 
     w = make_valve("to")
     w.initialize(0.0, **{"damper.delta_t": 40e-6})
     restored = w.slave.deSerializeFMUstate(data)
-    w.slave.setFMUstate(restored)
+    w.restore(restored, mark)
     w.slave.freeFMUstate(restored)
-    w.seek(mark)
     assert w.get("damper.delta_t") == v.get("damper.delta_t")
     assert run_fig6_steps(w, 50) == first
 
