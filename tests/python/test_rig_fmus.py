@@ -17,6 +17,19 @@ from pcvalve.units import M3S_PER_LPM, P_ATM_PA, PA_PER_MPA
 RIG_FMUS = (PUMP, NODE, BYPASS)
 
 
+def simulate(ident, stop_time, step_size, start_values, output, **options):
+    """A run of the packed FMU `ident` from time 0 through fmpy's simulate_fmu."""
+    return simulate_fmu(
+        str(fmu_path(ident)),
+        start_time=0.0,
+        stop_time=stop_time,
+        step_size=step_size,
+        start_values=start_values,
+        output=output,
+        **options,
+    )
+
+
 @pytest.mark.parametrize("ident", (*RIG_FMUS, "TableSource"))
 def test_fmpy_validation_passes(ident):
     assert validate_fmu(str(fmu_path(ident))) == []
@@ -44,14 +57,8 @@ def test_every_variable_is_documented_with_a_unit(ident):
 
 def test_pump_delivers_its_rating_with_the_ripple_of_three_pistons():
     # 21 MPa gauge at the rated speed: the mean delivery is the rated 20 L/min.
-    res = simulate_fmu(
-        str(fmu_path(PUMP)),
-        start_time=0.0,
-        stop_time=0.4,
-        step_size=1e-4,
-        output_interval=1e-4,
-        start_values={"p": P_ATM_PA + 21 * PA_PER_MPA},
-        output=["q", "vol"],
+    res = simulate(
+        PUMP, 0.4, 1e-4, {"p": P_ATM_PA + 21 * PA_PER_MPA}, ["q", "vol"], output_interval=1e-4
     )
     mean = res["vol"][-1] / res["time"][-1]
     # Ten whole revolutions are 0.4138 s; over 0.4 s the mean is within the ripple's share.
@@ -65,14 +72,13 @@ def test_pump_delivers_its_rating_with_the_ripple_of_three_pistons():
 
 def test_node_integrates_a_net_inflow_through_the_precharge():
     # 10 L/min in, 5 out, from atmosphere: the line fills at once, then the gas takes the liquid.
-    res = simulate_fmu(
-        str(fmu_path(NODE)),
-        start_time=0.0,
-        stop_time=2.0,
-        step_size=1e-3,
+    res = simulate(
+        NODE,
+        2.0,
+        1e-3,
+        {"q_in": 10 * M3S_PER_LPM, "q_out1": 5 * M3S_PER_LPM},
+        ["p", "vol_stored", "V_gas"],
         output_interval=1e-2,
-        start_values={"q_in": 10 * M3S_PER_LPM, "q_out1": 5 * M3S_PER_LPM},
-        output=["p", "vol_stored", "V_gas"],
     )
     assert res["vol_stored"][-1] == pytest.approx(5 * M3S_PER_LPM * 2.0, rel=1e-9)
     assert res["p"][-1] > 1.1e6  # above the precharge
@@ -80,13 +86,8 @@ def test_node_integrates_a_net_inflow_through_the_precharge():
 
 
 def test_needle_valve_follows_the_orifice_law():
-    res = simulate_fmu(
-        str(fmu_path(BYPASS)),
-        start_time=0.0,
-        stop_time=0.01,
-        step_size=1e-3,
-        start_values={"p_u": P_ATM_PA + 14 * PA_PER_MPA, "opening": 0.25},
-        output=["q", "vol", "A"],
+    res = simulate(
+        BYPASS, 0.01, 1e-3, {"p_u": P_ATM_PA + 14 * PA_PER_MPA, "opening": 0.25}, ["q", "vol", "A"]
     )
     md = {v.name: v for v in read_model_description(str(fmu_path(BYPASS))).modelVariables}
     d, c_d, rho = (float(md[n].start) for n in ("orifice.d", "orifice.c_d", "fluid.rho"))
@@ -116,16 +117,15 @@ def test_model_exchange_agrees_with_co_simulation(ident, start_values, stop_time
     # fmpy's own integrator (CVode with its event handling) on the Model Exchange interface
     # against the FMU's Co-Simulation step.
     runs = {
-        fmi_type: simulate_fmu(
-            str(fmu_path(ident)),
+        fmi_type: simulate(
+            ident,
+            stop_time,
+            stop_time / 100,
+            start_values,
+            list(compare),
             fmi_type=fmi_type,
-            start_time=0.0,
-            stop_time=stop_time,
-            step_size=stop_time / 100,
             output_interval=stop_time / 100,
             relative_tolerance=1e-8,
-            start_values=start_values,
-            output=list(compare),
         )
         for fmi_type in ("ModelExchange", "CoSimulation")
     }
