@@ -40,18 +40,20 @@ def model_dirs(platform: str = "*", fmi_type: str = "*") -> list[Path]:
     )
 
 
+def run_module(module: str, tree: Path) -> subprocess.CompletedProcess:
+    """Runs `python -m module tree`, prints its output and requires exit status 0."""
+    run = subprocess.run([sys.executable, "-m", module, str(tree)], capture_output=True, text=True)
+    print(run.stdout)
+    assert run.returncode == 0, run.stdout + run.stderr
+    return run
+
+
 @pytest.fixture(scope="module")
 def fmpy_results() -> Path:
     """Runs pcvalve.cross_check on the tree once; returns the tree."""
     if not model_dirs("linux64"):
         pytest.fail(f"no cross-check tree in {CROSS_CHECK}: run `make fmu`", pytrace=False)
-    run = subprocess.run(
-        [sys.executable, "-m", "pcvalve.cross_check", str(CROSS_CHECK)],
-        capture_output=True,
-        text=True,
-    )
-    print(run.stdout)
-    assert run.returncode == 0, run.stdout + run.stderr
+    run_module("pcvalve.cross_check", CROSS_CHECK)
     return CROSS_CHECK
 
 
@@ -67,13 +69,7 @@ def result_dir(model_dir: Path) -> Path:
 
 
 def test_vendor_repo_validation_finds_no_problem(fmpy_results: Path) -> None:
-    run = subprocess.run(
-        [sys.executable, "-m", "fmpy.cross_check.validate_vendor_repo", str(fmpy_results)],
-        capture_output=True,
-        text=True,
-    )
-    print(run.stdout)
-    assert run.returncode == 0, run.stdout + run.stderr
+    run = run_module("fmpy.cross_check.validate_vendor_repo", fmpy_results)
     fmus = len(model_dirs())
     results = len(list(fmpy_results.glob("results/*/*/*/*/*/*/*/*/passed")))
     assert fmus > 0 and results == len(model_dirs("linux64"))
