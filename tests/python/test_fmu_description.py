@@ -159,12 +159,18 @@ def test_identity_and_capabilities(model_description):
     assert not cs.needsExecutionTool
 
 
+def declared(variables, name, causality):
+    """The variable `name`, which must be declared with `causality`."""
+    v = variables.get(name)
+    assert v is not None, f"{causality} {name} missing"
+    assert v.causality == causality
+    return v
+
+
 @pytest.mark.parametrize("name,unit,start", INPUTS, ids=[i[0] for i in INPUTS])
 def test_inputs(variables, name, unit, start):
-    v = variables.get(name)
-    assert v is not None, f"input {name} missing"
+    v = declared(variables, name, "input")
     assert v.type == "Real"
-    assert v.causality == "input"
     assert v.variability == "continuous"
     assert unit_of(v) == unit
     assert v.start is not None, f"{name} needs a start value (inputs in FMI 2.0 do)"
@@ -182,10 +188,8 @@ def test_h_c_start_is_a_valid_opening(variables):
 
 @pytest.mark.parametrize("name,unit", OUTPUTS, ids=[o[0] for o in OUTPUTS])
 def test_outputs(variables, model_description, name, unit):
-    v = variables.get(name)
-    assert v is not None, f"output {name} missing"
+    v = declared(variables, name, "output")
     assert v.type == "Real"
-    assert v.causality == "output"
     assert unit_of(v) == unit
     listed = [u.variable.name for u in model_description.outputs]
     assert name in listed, f"{name} not in ModelStructure/Outputs"
@@ -193,9 +197,7 @@ def test_outputs(variables, model_description, name, unit):
 
 @pytest.mark.parametrize("name", PARAMETERS)
 def test_parameters(variables, name):
-    v = variables.get(name)
-    assert v is not None, f"parameter {name} missing"
-    assert v.causality == "parameter"
+    v = declared(variables, name, "parameter")
     assert v.variability in ("fixed", "tunable")
     assert v.type == PARAMETER_TYPES.get(name, "Real")
     if name in PARAMETER_UNITS:
