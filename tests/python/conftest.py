@@ -13,6 +13,7 @@ Fixtures:
 ``vr``                 variable name -> value reference
 ``fig6``               the paper's Fig. 6 scenario: constants, fmpy input signal, runs
 ``make_valve``         factory of low-level instances (fmpy's FMU2Slave), freed at teardown
+``fmu``                the report's ``ValveFMU`` of it, one per test module
 
 The instances here call fmpy's ``FMU2Slave`` directly, without ``pcvalve.fmi.Instance``: the
 tests check the FMU's answers to the FMI calls themselves, wrong ones included, and no retry or
@@ -31,6 +32,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from pcvalve import fig6_step, paths
+from pcvalve.report.fmu import ValveFMU
 from pcvalve.units import M3S_PER_LPM, P_ATM_PA
 
 
@@ -256,3 +258,11 @@ def run_fig6_steps(fig6):
         return fig6_steps(valve, fig6, count, names)
 
     return run
+
+
+@pytest.fixture(scope="module")
+def fmu():
+    """The report's wrapper of the FMU under test (`pcvalve.report.fmu.ValveFMU`), shared by the
+    tests of one module."""
+    with ValveFMU() as f:
+        yield f

@@ -9,16 +9,9 @@ import pytest
 
 from pcvalve.paper import REFERENCE_FLOWS_LPM
 from pcvalve.report import golden
-from pcvalve.report.fmu import ValveFMU
 from pcvalve.report.scenarios import dynamic, static
 
 STATIC, DYNAMIC, META = golden.load_golden()
-
-
-@pytest.fixture(scope="module")
-def fmu():
-    with ValveFMU() as f:
-        yield f
 
 
 @pytest.fixture(scope="module")

@@ -11,15 +11,8 @@ import pytest
 
 from pcvalve.paper import REFERENCE_FLOWS_LPM
 from pcvalve.report import run as demo_run
-from pcvalve.report.fmu import ValveFMU
 from pcvalve.report.scenarios import dynamic, hysteresis, static
 from pcvalve.report.steady import steadiness
-
-
-@pytest.fixture(scope="module")
-def fmu():
-    with ValveFMU() as f:
-        yield f
 
 
 @pytest.fixture(scope="module")
