@@ -143,6 +143,13 @@ def test_local_cluster_gives_the_serial_rows(
     assert _rows(engine.read_results(tmp_path)) == serial_rows
 
 
+def _run_on_scheduler(study_file, out, address, *options):
+    """The study CLI on `study_file` into `out` with the Dask scheduler at `address`."""
+    return cli.main(
+        [str(study_file), "--out", str(out), "--scheduler", address, "--no-progress", *options]
+    )
+
+
 def _free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -190,19 +197,7 @@ def test_external_scheduler_gives_the_serial_rows(serial_rows, tiny_file, fmu_pa
         with Client(address, timeout=30) as c:
             c.wait_for_workers(2, timeout=60)
         out = tmp_path / "out"
-        rc = cli.main(
-            [
-                str(tiny_file),
-                "--out",
-                str(out),
-                "--scheduler",
-                address,
-                "--fmu",
-                str(fmu_path),
-                "--no-progress",
-                "--no-report",
-            ]
-        )
+        rc = _run_on_scheduler(tiny_file, out, address, "--fmu", str(fmu_path), "--no-report")
         assert rc == 0
         assert _rows(engine.read_results(out)) == serial_rows
     finally:
@@ -348,18 +343,7 @@ def test_unknown_figure_of_merit_is_named(tmp_path, capsys):
 def test_unreachable_scheduler_is_an_error(tiny_file, tmp_path, capsys):
     out = tmp_path / "out"
     address = f"tcp://127.0.0.1:{_free_port()}"
-    rc = cli.main(
-        [
-            str(tiny_file),
-            "--out",
-            str(out),
-            "--scheduler",
-            address,
-            "--timeout",
-            "2",
-            "--no-progress",
-        ]
-    )
+    rc = _run_on_scheduler(tiny_file, out, address, "--timeout", "2")
     err = capsys.readouterr().err
     assert rc == 2 and address in err and "unreachable" in err
     assert not out.exists()
