@@ -54,11 +54,11 @@ impl Properties {
                         Quantity::Pressure => ("fluid.p_ref", fl.p_ref),
                         Quantity::Temperature | Quantity::Density => ("fluid.T", fl.T),
                     };
-                    ParamError {
+                    ParamError::new(
                         name,
                         value,
-                        reason: format!("{} (fluid.properties = {PROPERTIES_IAPWS})", e.reason),
-                    }
+                        format!("{} (fluid.properties = {PROPERTIES_IAPWS})", e.reason),
+                    )
                 })?;
                 Ok(Self {
                     rho: water.density_kg_m3,
@@ -67,13 +67,13 @@ impl Properties {
                     p_vap: water.vapour_pressure_pa,
                 })
             }
-            other => Err(ParamError {
-                name: "fluid.properties",
-                value: f64::from(other),
-                reason: format!(
+            other => Err(ParamError::new(
+                "fluid.properties",
+                f64::from(other),
+                format!(
                     "must be {PROPERTIES_CONSTANT} (constants) or {PROPERTIES_IAPWS} (IAPWS-IF97 at fluid.T)"
                 ),
-            }),
+            )),
         }
     }
 }

@@ -176,14 +176,14 @@ impl Geometry {
         less_than("pc.x_max", pc.x_max, "pc.h01", pc.h01)?;
         less_than("pc.x_max", pc.x_max, "pc.h02", pc.h02)?;
         if pc.D0 < pc.d1 {
-            return Err(ParamError {
-                name: "pc.D0",
-                value: pc.D0,
-                reason: format!(
+            return Err(ParamError::new(
+                "pc.D0",
+                pc.D0,
+                format!(
                     "must be at least pc.d1 = {} (D0 = d1: no compensation)",
                     pc.d1
                 ),
-            });
+            ));
         }
         positive("damper.d_t", dm.d_t)?;
         positive("damper.l_t", dm.l_t)?;
@@ -207,11 +207,11 @@ impl Geometry {
         let a_p = disc(dm.d_p) - disc(dm.d_t);
         let a_d = disc(dm.d_p);
         if a_c <= 0.0 {
-            return Err(ParamError {
-                name: "damper.d_t",
-                value: dm.d_t,
-                reason: format!("gives a non-positive valve-chamber area A_c = {a_c} m2 (Eq. 8)"),
-            });
+            return Err(ParamError::new(
+                "damper.d_t",
+                dm.d_t,
+                format!("gives a non-positive valve-chamber area A_c = {a_c} m2 (Eq. 8)"),
+            ));
         }
         // The chamber volumes must stay positive over the whole travel.
         for (name, v0, a) in [
@@ -220,11 +220,11 @@ impl Geometry {
             ("damper.V_p0", dm.V_p0, a_p),
         ] {
             if v0 + a.min(0.0) * pc.x_max <= 0.0 {
-                return Err(ParamError {
+                return Err(ParamError::new(
                     name,
-                    value: v0,
-                    reason: format!("leaves no volume at x = pc.x_max = {} m", pc.x_max),
-                });
+                    v0,
+                    format!("leaves no volume at x = pc.x_max = {} m", pc.x_max),
+                ));
             }
         }
         let sqrt_2_over_rho = (2.0 / fl.rho).sqrt();

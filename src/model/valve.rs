@@ -12,7 +12,7 @@ use super::contact::{Contact, ContactEvent, active_events, event_value, mode_at_
 use super::equations::{
     CHAMBERS, InputValues, Mode, N_STATES, V, X, evaluate, rates, stored_volume,
 };
-use super::geometry::{Geometry, ParamError};
+use super::geometry::{Geometry, ParamError, positive};
 use super::jacobian::{N_INPUTS, partials};
 use super::steady::{Branch, steady_state};
 use super::variables::{Outputs, Parameters, Variables, vr};
@@ -124,28 +124,23 @@ impl ValveModel {
         let geo = Geometry::new(params)?;
         let s = &params.solver;
         if !(s.rtol.is_finite() && s.rtol > 0.0 && s.rtol <= 1e-2) {
-            return Err(ParamError {
-                name: "solver.rtol",
-                value: s.rtol,
-                reason: "must lie in (0, 1e-2]".into(),
-            });
+            return Err(ParamError::new(
+                "solver.rtol",
+                s.rtol,
+                "must lie in (0, 1e-2]",
+            ));
         }
         match s.method {
             1 => {}
-            2 if s.h_fixed.is_finite() && s.h_fixed > 0.0 => {}
             2 => {
-                return Err(ParamError {
-                    name: "solver.h_fixed",
-                    value: s.h_fixed,
-                    reason: "must be positive and finite".into(),
-                });
+                positive("solver.h_fixed", s.h_fixed)?;
             }
             m => {
-                return Err(ParamError {
-                    name: "solver.method",
-                    value: f64::from(m),
-                    reason: "must be 1 (adaptive Radau IIA) or 2 (fixed-step RK4)".into(),
-                });
+                return Err(ParamError::new(
+                    "solver.method",
+                    f64::from(m),
+                    "must be 1 (adaptive Radau IIA) or 2 (fixed-step RK4)",
+                ));
             }
         }
         Ok(geo)
