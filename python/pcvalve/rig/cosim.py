@@ -38,6 +38,13 @@ RECORDED = {
     VALVE: ("q_u", "q_d", "x", "vol_u", "vol_d", "vol_stored"),
     BYPASS: ("q", "vol"),
 }
+#: The column of the run's table that each variable of `RECORDED` fills, in the same order.
+COLUMNS = {
+    NODE: ("p", "vol_node"),
+    PUMP: ("q_pump", "vol_pump"),
+    VALVE: ("q_u", "q_d", "x", "vol_u", "vol_d", "vol_valve_stored"),
+    BYPASS: ("q_bp", "vol_bp"),
+}
 
 
 def _value_references(model_identifier: str) -> dict[str, int]:
@@ -139,26 +146,11 @@ def run_libcosim(
 
 
 def _columns(rows) -> dict[str, np.ndarray]:
-    t = np.array([r[0] for r in rows])
-    node = np.array([r[1][NODE] for r in rows])
-    pump = np.array([r[1][PUMP] for r in rows])
-    valve = np.array([r[1][VALVE] for r in rows])
-    bypass = np.array([r[1][BYPASS] for r in rows])
-    return {
-        "t": t,
-        "p": node[:, 0],
-        "vol_node": node[:, 1],
-        "q_pump": pump[:, 0],
-        "vol_pump": pump[:, 1],
-        "q_u": valve[:, 0],
-        "q_d": valve[:, 1],
-        "x": valve[:, 2],
-        "vol_u": valve[:, 3],
-        "vol_d": valve[:, 4],
-        "vol_valve_stored": valve[:, 5],
-        "q_bp": bypass[:, 0],
-        "vol_bp": bypass[:, 1],
-    }
+    out = {"t": np.array([r[0] for r in rows])}
+    for ident, names in COLUMNS.items():
+        values = np.array([r[1][ident] for r in rows])
+        out.update({name: values[:, i] for i, name in enumerate(names)})
+    return out
 
 
 def _start_row(setup: RigSetup, p0: float, s0: float) -> dict[str, float]:
