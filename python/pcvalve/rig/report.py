@@ -25,6 +25,16 @@ def _fmt_h(h: float) -> str:
     return f"{h * 1e3:.3g} ms" if h >= 1e-3 else f"{h * 1e6:.3g} us"
 
 
+def _row(cells) -> str:
+    """A row of a Markdown table."""
+    return "| " + " | ".join(cells) + " |"
+
+
+def _head(names: list[str]) -> list[str]:
+    """The header row and the rule under it of a Markdown table with columns `names`."""
+    return [_row(names), "|" + "---|" * len(names)]
+
+
 def sweep_section(out: Path, steps_for_convergence=(2e-4, 1e-3, 5e-3)) -> tuple[list[str], dict]:
     plan = Sweep()
     sweeps = {f_c: experiments.sweep(f_c) for f_c in (0.0, 5.0)}
@@ -80,20 +90,13 @@ def sweep_section(out: Path, steps_for_convergence=(2e-4, 1e-3, 5e-3)) -> tuple[
         "",
         "Per bin (L/min), rising / falling:",
         "",
-        "| p (MPa gauge) | " + " | ".join(f"{p:g}" for p in chars[0.0].p_gauge / PA_PER_MPA) + " |",
+        *_head(["p (MPa gauge)", *(f"{p:g}" for p in chars[0.0].p_gauge / PA_PER_MPA)]),
     ]
-    lines.append("|---|" + "---|" * len(chars[0.0].p_gauge))
     for f_c, ch in chars.items():
-        lines.append(
-            f"| F_c = {f_c:g} N, rising | "
-            + " | ".join(f"{q / M3S_PER_LPM:.2f}" for q in ch.q_rising)
-            + " |"
-        )
-        lines.append(
-            f"| F_c = {f_c:g} N, falling | "
-            + " | ".join(f"{q / M3S_PER_LPM:.2f}" for q in ch.q_falling)
-            + " |"
-        )
+        for leg, q_leg in (("rising", ch.q_rising), ("falling", ch.q_falling)):
+            lines.append(
+                _row([f"F_c = {f_c:g} N, {leg}", *(f"{q / M3S_PER_LPM:.2f}" for q in q_leg)])
+            )
     if steps_for_convergence:
         lines += [
             "",
@@ -176,8 +179,7 @@ def coupling_section(out: Path, steps=STEPS) -> tuple[list[str], dict]:
         "at the run's communication points; FAILED: the node refused a step (pressure below "
         "zero).",
         "",
-        "| h | " + " | ".join(SCHEMES) + " |",
-        "|---|" + "---|" * len(SCHEMES),
+        *_head(["h", *SCHEMES]),
     ]
     for h in steps:
         cells = []
@@ -187,7 +189,7 @@ def coupling_section(out: Path, steps=STEPS) -> tuple[list[str], dict]:
                 cells.append(f"{r.errors.p_rms / 1e3:.3g} / {r.errors.q_d_rms / M3S_PER_LPM:.3g}")
             else:
                 cells.append(f"FAILED at {r.t_fail * 1e3:.3g} ms")
-        lines.append(f"| {_fmt_h(h)} | " + " | ".join(cells) + " |")
+        lines.append(_row([_fmt_h(h), *cells]))
     good = {s: study.largest_good_step(s, P_RMS_GOOD) for s in SCHEMES}
     stable = {
         s: max((r.h for r in study.rows if r.scheme == s and r.ok), default=None) for s in SCHEMES
@@ -259,9 +261,8 @@ def libcosim_section(out: Path) -> tuple[list[str], dict]:
         "steps. Largest difference at the common communication points, relative to the largest "
         "value:",
         "",
-        "| " + " | ".join(names) + " |",
-        "|" + "---|" * len(names),
-        "| " + " | ".join(f"{d:.1e}" for d in diffs.values()) + " |",
+        *_head(names),
+        _row(f"{d:.1e}" for d in diffs.values()),
         "",
         f"Wall time: libcosim {float(cmp.libcosim['wall_s']):.2f} s, fmpy master "
         f"{cmp.fmpy.wall_s:.2f} s.",
@@ -301,9 +302,8 @@ def write(out: Path, quick: bool = False) -> dict:
     lines += [
         "## Timings",
         "",
-        "| " + " | ".join(timings) + " |",
-        "|" + "---|" * len(timings),
-        "| " + " | ".join(f"{v:.1f} s" for v in timings.values()) + " |",
+        *_head(list(timings)),
+        _row(f"{v:.1f} s" for v in timings.values()),
         "",
     ]
     (out / "report.md").write_text("\n".join(lines))
