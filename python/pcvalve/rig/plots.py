@@ -24,6 +24,15 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
+def _save_with_legends(fig, ax, title: str, path: Path) -> Path:
+    """Grid and legend in every panel, `title` over the first, then `_save`."""
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    ax[0].set_title(title)
+    return _save(fig, path)
+
+
 def sweep_traces(sweeps: dict[float, Trace], path: Path) -> Path:
     """Pressure, opening, flows and spool position over time for each friction force."""
     fig, ax = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
@@ -117,11 +126,7 @@ def balances(sweeps: dict[float, Trace], path: Path) -> Path:
     ax[0].set_ylabel("pump - (valve out + bypass\n+ stored), cm3")
     ax[1].set_ylabel("volume, L")
     ax[1].set_xlabel("time, s")
-    for a in ax:
-        a.grid(alpha=0.3)
-        a.legend(fontsize=8)
-    ax[0].set_title("Volume balance of the rig")
-    return _save(fig, path)
+    return _save_with_legends(fig, ax, "Volume balance of the rig", path)
 
 
 def coupling_errors(study: Study, limits: dict, path: Path) -> Path:
@@ -220,13 +225,8 @@ def libcosim(comparison, path: Path) -> Path:
     ax[0].set_ylabel("node pressure, MPa gauge")
     ax[1].set_ylabel("libcosim - fmpy")
     ax[1].set_xlabel("time, ms")
-    for a in ax:
-        a.grid(alpha=0.3)
-        a.legend(fontsize=8)
-    ax[0].set_title(
-        f"The same rig in libcosim and in the fmpy master, h = {comparison.h * 1e6:g} us"
-    )
-    return _save(fig, path)
+    title = f"The same rig in libcosim and in the fmpy master, h = {comparison.h * 1e6:g} us"
+    return _save_with_legends(fig, ax, title, path)
 
 
 __all__ = [
