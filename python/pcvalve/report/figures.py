@@ -248,6 +248,17 @@ def _ref_flow_axes(ax, ylabel):
     ax.legend(fontsize=7)
 
 
+def _plot_fits(ax, cols, fits, refs, merit, line, label, **style):
+    """A curve per friction fit of the hysteresis loops: `merit = (attribute, column)` names
+    the figure of merit of a loop and the prefix of its CSV column in `cols` (the fit's figure
+    follows); `line` is the line style after the fit's marker, `label(fit)` the legend entry."""
+    attribute, column = merit
+    for fit, marker in zip(fits, "^vD", strict=False):
+        v = [getattr(fit.loops[q], attribute) for q in refs]
+        cols[f"{column}_{fit.target.figure.replace('. ', '')}"] = np.array(v)
+        ax.plot(refs, v, marker + line, label=label(fit), **style)
+
+
 def fig11(static_result, hysteresis_result, out_dir):
     """Fig. 11: flow variation index dQ+ (Eq. 15) against the reference flow."""
     refs = sorted({q for _, q in static_result.curves})
@@ -269,16 +280,16 @@ def fig11(static_result, hysteresis_result, out_dir):
             lw=0.8,
             label="  same, off both stops",
         )
-    for fit, marker in zip(hysteresis_result.fits, "^vD", strict=False):
-        v = [fit.loops[q].dq_plus_pct for q in refs]
-        cols[f"dq_plus_pct_rising_{fit.target.figure.replace('. ', '')}"] = np.array(v)
-        ax.plot(
-            refs,
-            v,
-            marker + ":",
-            ms=5,
-            label=f"rising leg, {fit.target.label} (F_c = {fit.f_c_n:.2f} N)",
-        )
+    _plot_fits(
+        ax,
+        cols,
+        hysteresis_result.fits,
+        refs,
+        ("dq_plus_pct", "dq_plus_pct_rising"),
+        ":",
+        lambda fit: f"rising leg, {fit.target.label} (F_c = {fit.f_c_n:.2f} N)",
+        ms=5,
+    )
     _ref_flow_axes(ax, "Flowrate variation $\\Delta Q_+$ [%]")
     title = "Flowrate variation for increasing inlet pressure (Eq. 15, operating range)"
     ax.set_title(f"Fig. 11 {title}", fontsize=8)
@@ -298,15 +309,15 @@ def fig12(hysteresis_result, out_dir):
     refs = sorted(hysteresis_result.fits[0].loops)
     cols = {"q_ref_lpm": np.array(refs)}
     fig, ax = plt.subplots(figsize=(6.0, 4.4))
-    for fit, marker in zip(hysteresis_result.fits, "^vD", strict=False):
-        v = [fit.loops[q].h_pct for q in refs]
-        cols[f"h_pct_{fit.target.figure.replace('. ', '')}"] = np.array(v)
-        ax.plot(
-            refs,
-            v,
-            marker + "-",
-            label=f"{fit.target.label}: F_c = {fit.f_c_n:.2f} N ({fit.target.case_key})",
-        )
+    _plot_fits(
+        ax,
+        cols,
+        hysteresis_result.fits,
+        refs,
+        ("h_pct", "h_pct"),
+        "-",
+        lambda fit: f"{fit.target.label}: F_c = {fit.f_c_n:.2f} N ({fit.target.case_key})",
+    )
     _ref_flow_axes(ax, "Hysteresis H [%]")
     title = "Hysteresis (Eq. 16) with the friction fitted at 15 L/min"
     ax.set_title(f"Fig. 12 {title}", fontsize=8)
