@@ -18,6 +18,11 @@ pub struct Ramp {
 }
 
 impl Ramp {
+    /// The input `vr` at `value` at `t = 0`, changing by `rate` per s.
+    pub const fn new(vr: u32, value: f64, rate: f64) -> Self {
+        Self { vr, value, rate }
+    }
+
     /// The value at `t_s`.
     pub fn at(&self, t_s: f64) -> f64 {
         self.value + self.rate * t_s
@@ -54,6 +59,30 @@ pub fn co_simulate<M: HybridModel<N>, const N: usize>(
         sim.do_step(h_s)
             .unwrap_or_else(|e| panic!("step {k} at t = {} s: {e}", sim.time()));
     }
+}
+
+/// A simulation [`initialized`] at the ramps' start (no parameters set), then `steps`
+/// Co-Simulation steps of `h_s` along them ([`co_simulate`]).
+pub fn co_simulated<M: HybridModel<N>, const N: usize>(
+    ramps: &[Ramp],
+    h_s: f64,
+    steps: usize,
+) -> Simulation<M, N> {
+    let mut sim = initialized(&[], ramps);
+    co_simulate(&mut sim, ramps, h_s, steps);
+    sim
+}
+
+/// The same through Model Exchange ([`model_exchange`]): the simulation and the number of its
+/// event updates.
+pub fn model_exchanged<M: HybridModel<N>, const N: usize>(
+    ramps: &[Ramp],
+    h_s: f64,
+    steps: usize,
+) -> (Simulation<M, N>, usize) {
+    let mut sim = initialized(&[], ramps);
+    let events = model_exchange(&mut sim, ramps, h_s, steps);
+    (sim, events)
 }
 
 /// The continuous states Model Exchange sees (states, then quadratures).

@@ -7,7 +7,7 @@ mod sim_checks;
 
 use accumulator::model::{Node, vr};
 use hybrid_model::{HybridModel, Simulation};
-use sim_checks::{Ramp, co_simulate, initialized, model_exchange, model_exchange_with, states};
+use sim_checks::{Ramp, co_simulated, initialized, model_exchange_with, model_exchanged, states};
 
 type Sim = Simulation<Node, 1>;
 
@@ -91,29 +91,15 @@ fn held_inputs_with_dq_dp_relinearise_every_step() {
 
 /// Net inflow falling from 2e-4 to 1e-4 m^3/s over 0.4 s: the node fills through the precharge.
 const RAMPS: [Ramp; 3] = [
-    Ramp {
-        vr: vr::q_in,
-        value: 3e-4,
-        rate: 0.0,
-    },
-    Ramp {
-        vr: vr::q_out1,
-        value: 1e-4,
-        rate: 2.5e-4,
-    },
-    Ramp {
-        vr: vr::q_out2,
-        value: 0.0,
-        rate: 0.0,
-    },
+    Ramp::new(vr::q_in, 3e-4, 0.0),
+    Ramp::new(vr::q_out1, 1e-4, 2.5e-4),
+    Ramp::new(vr::q_out2, 0.0, 0.0),
 ];
 
 #[test]
 fn model_exchange_matches_co_simulation() {
-    let mut cs: Sim = initialized(&[], &RAMPS);
-    co_simulate(&mut cs, &RAMPS, 1e-2, 40);
-    let mut me: Sim = initialized(&[], &RAMPS);
-    let events = model_exchange(&mut me, &RAMPS, 1e-5, 40_000);
+    let mut cs: Sim = co_simulated(&RAMPS, 1e-2, 40);
+    let (mut me, events): (Sim, _) = model_exchanged(&RAMPS, 1e-5, 40_000);
     assert_eq!(events, 1, "the gas starts taking liquid once");
     assert!(me.model().mode() && cs.model().mode());
     let (a, b) = (states(&cs), states(&me));
@@ -142,8 +128,7 @@ fn model_exchange_matches_co_simulation() {
 
 #[test]
 fn output_derivative_of_the_pressure() {
-    let mut sim: Sim = initialized(&[], &RAMPS);
-    co_simulate(&mut sim, &RAMPS, 1e-2, 30);
+    let mut sim: Sim = co_simulated(&RAMPS, 1e-2, 30);
     let u = [
         sim.get_real(vr::q_in).unwrap(),
         sim.get_real(vr::q_out1).unwrap(),
@@ -156,8 +141,7 @@ fn output_derivative_of_the_pressure() {
 
 #[test]
 fn state_bytes_continue_exactly() {
-    let mut sim: Sim = initialized(&[], &RAMPS);
-    co_simulate(&mut sim, &RAMPS, 1e-2, 3);
+    let mut sim: Sim = co_simulated(&RAMPS, 1e-2, 3);
     sim.set_real(vr::dq_dp, 1e-11).unwrap();
     sim_checks::state_bytes_continue_exactly(&mut sim, 1e-2);
 }

@@ -7,28 +7,16 @@ mod sim_checks;
 
 use hybrid_model::Simulation;
 use needle_valve::model::{Inputs, NeedleValve, vr};
-use sim_checks::{Ramp, co_simulate, initialized, model_exchange, states};
+use sim_checks::{Ramp, co_simulated, model_exchanged, states};
 
 type Sim = Simulation<NeedleValve, 0>;
 
 /// Inlet pressure rising from 0.5 to 2.5 MPa gauge over 0.1 s while the needle opens from 0.1
 /// to 0.3, against atmosphere: the flow is a square root in time, not a polynomial.
 const RAMPS: [Ramp; 3] = [
-    Ramp {
-        vr: vr::p_u,
-        value: 0.6e6,
-        rate: 2e7,
-    },
-    Ramp {
-        vr: vr::p_d,
-        value: 1e5,
-        rate: 0.0,
-    },
-    Ramp {
-        vr: vr::opening,
-        value: 0.1,
-        rate: 2.0,
-    },
+    Ramp::new(vr::p_u, 0.6e6, 2e7),
+    Ramp::new(vr::p_d, 1e5, 0.0),
+    Ramp::new(vr::opening, 0.1, 2.0),
 ];
 
 fn inputs_at(t_s: f64) -> Inputs {
@@ -41,8 +29,7 @@ fn inputs_at(t_s: f64) -> Inputs {
 
 #[test]
 fn co_simulation_volume_is_the_integral_of_the_flow() {
-    let mut sim: Sim = initialized(&[], &RAMPS);
-    co_simulate(&mut sim, &RAMPS, 0.01, 10);
+    let mut sim: Sim = co_simulated(&RAMPS, 0.01, 10);
     let vol = states(&sim)[0];
     // Composite midpoint rule on a fine grid (error about 1e-11 relative here).
     let n = 100_000;
@@ -58,10 +45,8 @@ fn co_simulation_volume_is_the_integral_of_the_flow() {
 
 #[test]
 fn model_exchange_matches_co_simulation() {
-    let mut cs: Sim = initialized(&[], &RAMPS);
-    co_simulate(&mut cs, &RAMPS, 0.01, 10);
-    let mut me: Sim = initialized(&[], &RAMPS);
-    let events = model_exchange(&mut me, &RAMPS, 1e-4, 1000);
+    let cs: Sim = co_simulated(&RAMPS, 0.01, 10);
+    let (mut me, events): (Sim, _) = model_exchanged(&RAMPS, 1e-4, 1000);
     assert_eq!(events, 0);
     let (a, b) = (states(&cs)[0], states(&me)[0]);
     assert!((a / b - 1.0).abs() < 1e-7, "CS {a} vs ME {b}");
@@ -74,8 +59,7 @@ fn model_exchange_matches_co_simulation() {
 
 #[test]
 fn output_derivative_of_the_flow_along_the_ramps() {
-    let mut sim: Sim = initialized(&[], &RAMPS);
-    co_simulate(&mut sim, &RAMPS, 0.01, 3);
+    let mut sim: Sim = co_simulated(&RAMPS, 0.01, 3);
     let rates = [RAMPS[0].rate, RAMPS[1].rate, RAMPS[2].rate];
     let expected = sim.model().flow_rate_of_change(&inputs_at(0.03), rates);
     let got = sim.output_derivative(vr::q, 1).unwrap();
@@ -88,7 +72,6 @@ fn output_derivative_of_the_flow_along_the_ramps() {
 
 #[test]
 fn state_bytes_continue_exactly() {
-    let mut sim: Sim = initialized(&[], &RAMPS);
-    co_simulate(&mut sim, &RAMPS, 0.01, 2);
+    let mut sim: Sim = co_simulated(&RAMPS, 0.01, 2);
     sim_checks::state_bytes_continue_exactly(&mut sim, 0.01);
 }

@@ -10,24 +10,13 @@ use std::f64::consts::TAU;
 
 use hybrid_model::{HybridModel, Simulation};
 use piston_pump::model::{Inputs, Parameters, Pump, closed_form_volume, vr};
-use sim_checks::{Ramp, co_simulate, initialized, model_exchange, states};
+use sim_checks::{Ramp, co_simulate, co_simulated, initialized, model_exchanged, states};
 
 type Sim = Simulation<Pump, 1>;
 
 /// The pressure rising through the relief valve's cracking pressure (22 MPa gauge) and the
 /// shaft speeding up from 120 to 160 rad/s over 0.1 s: every kink of the flow law is crossed.
-const RAMPS: [Ramp; 2] = [
-    Ramp {
-        vr: vr::p,
-        value: 2.0e7,
-        rate: 4e7,
-    },
-    Ramp {
-        vr: vr::n,
-        value: 120.0,
-        rate: 400.0,
-    },
-];
+const RAMPS: [Ramp; 2] = [Ramp::new(vr::p, 2.0e7, 4e7), Ramp::new(vr::n, 120.0, 400.0)];
 
 fn params(sim: &Sim) -> Parameters {
     *sim.model().params()
@@ -52,8 +41,7 @@ fn closed_form(p: &Parameters, h_s: f64, steps: usize) -> (f64, f64) {
 #[test]
 fn co_simulation_matches_the_closed_form_step() {
     for (h, steps) in [(1e-4, 1000), (2e-3, 50), (2e-2, 5)] {
-        let mut sim: Sim = initialized(&[], &RAMPS);
-        co_simulate(&mut sim, &RAMPS, h, steps);
+        let sim: Sim = co_simulated(&RAMPS, h, steps);
         let (theta, vol) = closed_form(&params(&sim), h, steps);
         let x = states(&sim);
         let rel = (x[1] / vol - 1.0).abs();
@@ -84,10 +72,8 @@ fn the_relief_valve_opens_on_the_ramp() {
 
 #[test]
 fn model_exchange_matches_co_simulation() {
-    let mut cs: Sim = initialized(&[], &RAMPS);
-    co_simulate(&mut cs, &RAMPS, 1e-3, 50);
-    let mut me: Sim = initialized(&[], &RAMPS);
-    let events = model_exchange(&mut me, &RAMPS, 1e-6, 50_000);
+    let cs: Sim = co_simulated(&RAMPS, 1e-3, 50);
+    let (me, events): (Sim, _) = model_exchanged(&RAMPS, 1e-6, 50_000);
     let (a, b) = (states(&cs), states(&me));
     let rel = (b[1] / a[1] - 1.0).abs();
     println!(
@@ -104,8 +90,7 @@ fn model_exchange_matches_co_simulation() {
 
 #[test]
 fn derivatives_are_the_speed_and_the_flow() {
-    let mut sim: Sim = initialized(&[], &RAMPS);
-    co_simulate(&mut sim, &RAMPS, 1e-3, 7);
+    let mut sim: Sim = co_simulated(&RAMPS, 1e-3, 7);
     let n = sim.get_real(vr::n).unwrap();
     assert_eq!(sim.get_real(vr::der_theta).unwrap(), n);
     assert_eq!(
@@ -119,8 +104,7 @@ fn derivatives_are_the_speed_and_the_flow() {
 
 #[test]
 fn output_derivative_of_the_flow_along_the_ramps() {
-    let mut sim: Sim = initialized(&[], &RAMPS);
-    co_simulate(&mut sim, &RAMPS, 1e-3, 7);
+    let mut sim: Sim = co_simulated(&RAMPS, 1e-3, 7);
     let u = Inputs {
         p: sim.get_real(vr::p).unwrap(),
         n: sim.get_real(vr::n).unwrap(),
@@ -149,7 +133,6 @@ fn the_angle_wraps_by_one_revolution() {
 
 #[test]
 fn state_bytes_continue_exactly() {
-    let mut sim: Sim = initialized(&[], &RAMPS);
-    co_simulate(&mut sim, &RAMPS, 1e-3, 3);
+    let mut sim: Sim = co_simulated(&RAMPS, 1e-3, 3);
     sim_checks::state_bytes_continue_exactly(&mut sim, 1e-3);
 }
