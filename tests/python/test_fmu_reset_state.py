@@ -82,10 +82,21 @@ def test_reset_forgets_every_changed_value(make_valve, fig6, run_fig6_steps, mod
     assert got == expected
 
 
-def test_get_set_state_reproduces_the_following_steps(fig6_valve, run_fig6_steps):
-    v = fig6_valve("state")
-    run_fig6_steps(v, 5)  # 0.5 ms: in the middle of the transient after the rise
-    state, mark = v.save()
+@pytest.fixture
+def fig6_saved(fig6_valve, run_fig6_steps):
+    """`fig6_saved(name, steps)`: a Fig. 6 valve `steps` steps into the run, with its FMU state
+    and time there (`Valve.save`)."""
+
+    def factory(name: str, steps: int):
+        v = fig6_valve(name)
+        run_fig6_steps(v, steps)
+        return (v, *v.save())
+
+    return factory
+
+
+def test_get_set_state_reproduces_the_following_steps(fig6_saved, run_fig6_steps):
+    v, state, mark = fig6_saved("state", 5)  # 0.5 ms: in the middle of the transient after the rise
     first = run_fig6_steps(v, 160)  # on past the fall at 15 ms
     # Somewhere else entirely, then back.
     v.set(p_u=OFF_PATH_P_U)
@@ -99,10 +110,8 @@ def test_get_set_state_reproduces_the_following_steps(fig6_valve, run_fig6_steps
     v.slave.freeFMUstate(state)
 
 
-def test_state_restores_time_and_inputs(fig6_valve, run_fig6_steps, fig6):
-    v = fig6_valve("time")
-    run_fig6_steps(v, 10)
-    state, mark = v.save()
+def test_state_restores_time_and_inputs(fig6_saved, run_fig6_steps, fig6):
+    v, state, mark = fig6_saved("time", 10)
     p_u_then = v.get("p_u")
     q_then = v.get("q_d")
     run_fig6_steps(v, 20)
@@ -115,10 +124,8 @@ def test_state_restores_time_and_inputs(fig6_valve, run_fig6_steps, fig6):
     v.slave.freeFMUstate(state)
 
 
-def test_serialized_state_reproduces_the_following_steps(fig6_valve, run_fig6_steps, fig6):
-    v = fig6_valve("ser")
-    run_fig6_steps(v, 149)  # just before the fall
-    state, mark = v.save()
+def test_serialized_state_reproduces_the_following_steps(fig6_saved, run_fig6_steps, fig6):
+    v, state, mark = fig6_saved("ser", 149)  # just before the fall
     data = v.slave.serializeFMUstate(state)
     assert isinstance(data, bytes) and len(data) > 0
     assert v.slave.serializeFMUstate(state) == data, (
@@ -135,10 +142,8 @@ def test_serialized_state_reproduces_the_following_steps(fig6_valve, run_fig6_st
     v.slave.freeFMUstate(restored)
 
 
-def test_serialized_state_moves_to_another_instance(fig6_valve, run_fig6_steps, make_valve):
-    v = fig6_valve("from")
-    run_fig6_steps(v, 40)
-    state, mark = v.save()
+def test_serialized_state_moves_to_another_instance(fig6_saved, run_fig6_steps, make_valve):
+    v, state, mark = fig6_saved("from", 40)
     data = v.slave.serializeFMUstate(state)
     v.slave.freeFMUstate(state)
     first = run_fig6_steps(v, 50)
