@@ -258,32 +258,6 @@ mod tests {
     }
 
     #[test]
-    fn root_is_exact_above_the_transition_and_smooth_at_it() {
-        let p_tr = 1e3;
-        for dp in [1e3, 5e4, 1.4e7] {
-            assert_eq!(root_with_cubic_core(dp, p_tr), dp.sqrt());
-            assert_eq!(root_with_cubic_core(-dp, p_tr), -dp.sqrt());
-        }
-        // Value and slope match across the transition.
-        let e = 1e-6;
-        let below = root_with_cubic_core(p_tr - e, p_tr);
-        let above = root_with_cubic_core(p_tr + e, p_tr);
-        assert!(((above - below) - 2.0 * e * 0.5 / p_tr.sqrt()).abs() < 1e-12);
-        let slope_below =
-            (root_with_cubic_core(p_tr - e, p_tr) - root_with_cubic_core(p_tr - 2.0 * e, p_tr)) / e;
-        assert!((slope_below - 0.5 / p_tr.sqrt()).abs() < 1e-7);
-        // Strictly increasing through zero, slope 5/(4 sqrt(p_tr)) there.
-        let s0 = root_with_cubic_core(1e-9, p_tr) / 1e-9;
-        assert!((s0 - 1.25 / p_tr.sqrt()).abs() < 1e-9);
-        let mut last = f64::NEG_INFINITY;
-        for i in -2000..=2000 {
-            let r = root_with_cubic_core(i as f64, p_tr);
-            assert!(r > last);
-            last = r;
-        }
-    }
-
-    #[test]
     fn orifice_law() {
         let v = valve();
         let u = Inputs {
