@@ -108,19 +108,48 @@ fn max_steps_bounds_the_work() {
     assert!(matches!(r, Err(SolverError::StepTooSmall { .. })), "{r:?}");
 }
 
-#[test]
-fn save_restore_gives_bit_identical_continuation() {
-    let settings = Settings::default();
+/// Van der Pol from `(2, 0)` run by a fresh solver with `settings` through part of its
+/// relaxation cycle, 37 communication steps of 13 ms: the solver, the system, the state, the
+/// quadratures and the time reached, s.
+fn van_der_pol_midway(
+    settings: Settings,
+) -> (Radau5<2>, VanDerPol, [f64; 2], [f64; MAX_QUAD], f64) {
     let mut a = Radau5::<2>::new(settings);
     let mut y = [2.0, 0.0];
     let mut q = [0.0; MAX_QUAD];
     let mut sys = VanDerPol { eps: 1e-6 };
-    // run through part of the relaxation cycle with communication steps
     let mut t = 0.0;
     for _ in 0..37 {
         a.integrate(&mut sys, t, &mut y, &mut q, t + 0.013).unwrap();
         t += 0.013;
     }
+    (a, sys, y, q, t)
+}
+
+/// `a` and `b` side by side from `(t, y, q)` over 50 communication steps of 17 ms: their
+/// states are the same to the bit after every step.
+fn assert_lockstep(
+    a: &mut Radau5<2>,
+    b: &mut Radau5<2>,
+    sys: &mut VanDerPol,
+    t: f64,
+    y: [f64; 2],
+    q: [f64; MAX_QUAD],
+) {
+    let (mut ya, mut yb, mut qa, mut qb) = (y, y, q, q);
+    let mut tt = t;
+    for _ in 0..50 {
+        a.integrate(sys, tt, &mut ya, &mut qa, tt + 0.017).unwrap();
+        b.integrate(sys, tt, &mut yb, &mut qb, tt + 0.017).unwrap();
+        tt += 0.017;
+        assert_eq!(ya.map(f64::to_bits), yb.map(f64::to_bits), "at t = {tt}");
+    }
+}
+
+#[test]
+fn save_restore_gives_bit_identical_continuation() {
+    let settings = Settings::default();
+    let (mut a, mut sys, y, mut q, t) = van_der_pol_midway(settings);
     let mut words = Vec::new();
     a.save_warm(&mut words);
     let mut b = Radau5::<2>::new(settings);
@@ -128,17 +157,7 @@ fn save_restore_gives_bit_identical_continuation() {
     let mut words_b = Vec::new();
     b.save_warm(&mut words_b);
     assert_eq!(words, words_b);
-    let (mut ya, mut yb) = (y, y);
-    let (mut qa, mut qb) = (q, q);
-    let mut tt = t;
-    for _ in 0..50 {
-        a.integrate(&mut sys, tt, &mut ya, &mut qa, tt + 0.017)
-            .unwrap();
-        b.integrate(&mut sys, tt, &mut yb, &mut qb, tt + 0.017)
-            .unwrap();
-        tt += 0.017;
-        assert_eq!(ya.map(f64::to_bits), yb.map(f64::to_bits), "at t = {tt}");
-    }
+    assert_lockstep(&mut a, &mut b, &mut sys, t, y, q);
     // a fresh solver (no warm state) is not bit-identical: the test can fail
     let mut c = Radau5::<2>::new(settings);
     let mut yc = y;
@@ -257,15 +276,7 @@ fn solvers_are_clone_and_send() {
 #[test]
 fn rollback_to_a_checkpoint_continues_bit_identically() {
     let settings = Settings::default();
-    let mut a = Radau5::<2>::new(settings);
-    let mut y = [2.0, 0.0];
-    let mut q = [0.0; MAX_QUAD];
-    let mut sys = VanDerPol { eps: 1e-6 };
-    let mut t = 0.0;
-    for _ in 0..37 {
-        a.integrate(&mut sys, t, &mut y, &mut q, t + 0.013).unwrap();
-        t += 0.013;
-    }
+    let (mut a, mut sys, mut y, mut q, t) = van_der_pol_midway(settings);
     let mut b = a.clone();
     let cp = a.checkpoint();
     let (y0, q0) = (y, q);
@@ -284,14 +295,5 @@ fn rollback_to_a_checkpoint_continues_bit_identically() {
     assert_eq!(words_a, words_b);
     assert_ne!(moved, words_a, "the undone calls changed the warm state");
     assert_eq!(a.stats(), b.stats());
-    let (mut ya, mut yb, mut qa, mut qb) = (y0, y0, q0, q0);
-    let mut tt = t;
-    for _ in 0..50 {
-        a.integrate(&mut sys, tt, &mut ya, &mut qa, tt + 0.017)
-            .unwrap();
-        b.integrate(&mut sys, tt, &mut yb, &mut qb, tt + 0.017)
-            .unwrap();
-        tt += 0.017;
-        assert_eq!(ya.map(f64::to_bits), yb.map(f64::to_bits), "at t = {tt}");
-    }
+    assert_lockstep(&mut a, &mut b, &mut sys, t, y0, q0);
 }
