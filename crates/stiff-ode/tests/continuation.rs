@@ -57,6 +57,16 @@ fn keyed(with_key: bool, fused: bool) -> Keyed {
     }
 }
 
+/// A fresh solver with `settings` at the known start: the solver, the state and zero
+/// quadratures.
+fn at_start(settings: Settings) -> (Radau5<2>, [f64; 2], [f64; MAX_QUAD]) {
+    (
+        Radau5::<2>::new(settings),
+        StiffLinear::y0(),
+        [0.0; MAX_QUAD],
+    )
+}
+
 /// Runs `n` calls of `dt` from the known start; returns the worst error of
 /// y against the exact solution (in units of the absolute tolerance), the
 /// quadratures and the solver.
@@ -66,9 +76,7 @@ fn run(
     n: usize,
     dt: f64,
 ) -> (f64, [f64; MAX_QUAD], Radau5<2>) {
-    let mut s = Radau5::<2>::new(settings);
-    let mut y = StiffLinear::y0();
-    let mut q = [0.0; MAX_QUAD];
+    let (mut s, mut y, mut q) = at_start(settings);
     let mut worst: f64 = 0.0;
     for k in 0..n {
         let t0 = k as f64 * dt;
@@ -124,11 +132,8 @@ fn quadratures_from_newton_match_evaluated_ones() {
 
 #[test]
 fn a_changed_key_or_state_restarts() {
-    let st = Settings::default();
     let mut sys = keyed(true, true);
-    let mut s = Radau5::<2>::new(st);
-    let mut y = StiffLinear::y0();
-    let mut q = [0.0; MAX_QUAD];
+    let (mut s, mut y, mut q) = at_start(Settings::default());
     s.integrate(&mut sys, 0.0, &mut y, &mut q, 1e-3).unwrap();
     s.integrate(&mut sys, 1e-3, &mut y, &mut q, 2e-3).unwrap();
     let before = s.stats().interpolated;
@@ -164,9 +169,7 @@ fn a_changed_key_or_state_restarts() {
 fn save_restore_is_bit_exact_with_a_pending_step() {
     let st = Settings::default();
     let mut sys = keyed(true, true);
-    let mut a = Radau5::<2>::new(st);
-    let mut y = StiffLinear::y0();
-    let mut q = [0.0; MAX_QUAD];
+    let (mut a, mut y, mut q) = at_start(st);
     let dt = 3e-5;
     let mut t = 0.0;
     let mut pending_seen = 0;
