@@ -1,7 +1,9 @@
 //! Event location, stick/stop handling, Zeno guard and quadrature consistency.
 mod common;
 use common::*;
-use stiff_ode::{EventAction, Integrator, MAX_QUAD, OdeSystem, Radau5, Rk4, Settings, SolverError};
+use stiff_ode::{
+    EventAction, Integrator, MAX_QUAD, OdeSystem, Radau5, Rk4, Settings, SolverError, StepReport,
+};
 
 fn check_wall<I: Integrator<2>>(mut s: I, label: &str, tol_t: f64) {
     let mut sys = Wall::new();
@@ -193,32 +195,31 @@ impl OdeSystem<1> for StopAt {
     }
 }
 
-#[test]
-fn stop_action_returns_at_event() {
-    {
-        let mut s = Radau5::<1>::new(Settings::default());
-        let mut y = [0.0];
-        let mut q = [0.0; MAX_QUAD];
-        let rep = s
-            .integrate(&mut StopAt(0.3), 0.0, &mut y, &mut q, 1.0)
-            .unwrap();
-        assert_eq!(rep.stopped_by_event, Some(1));
-        assert!((rep.t - 0.3).abs() < 1e-12, "{}", rep.t);
-        assert!((y[0] - 0.3).abs() < 1e-12);
-        // continuing from there does not re-fire the same root
-        let rep = s
-            .integrate(&mut StopAt(0.3), rep.t, &mut y, &mut q, 1.0)
-            .unwrap();
-        assert_eq!(rep.stopped_by_event, None);
-        assert_eq!(rep.events, 0);
-        assert!((y[0] - 1.0).abs() < 1e-12);
-    }
-    let mut r = Rk4::<1>::new(0.07, Settings::default());
+/// `s` from 0 towards 1 with the stop at 0.3: it returns at the event. The state, the
+/// quadratures and the report.
+fn integrate_to_the_stop<I: Integrator<1>>(s: &mut I) -> ([f64; 1], [f64; MAX_QUAD], StepReport) {
     let mut y = [0.0];
     let mut q = [0.0; MAX_QUAD];
-    let rep = r
+    let rep = s
         .integrate(&mut StopAt(0.3), 0.0, &mut y, &mut q, 1.0)
         .unwrap();
     assert_eq!(rep.stopped_by_event, Some(1));
-    assert!((rep.t - 0.3).abs() < 1e-12);
+    assert!((rep.t - 0.3).abs() < 1e-12, "{}", rep.t);
+    (y, q, rep)
+}
+
+#[test]
+fn stop_action_returns_at_event() {
+    let mut s = Radau5::<1>::new(Settings::default());
+    let (mut y, mut q, rep) = integrate_to_the_stop(&mut s);
+    assert!((y[0] - 0.3).abs() < 1e-12);
+    // continuing from there does not re-fire the same root
+    let rep = s
+        .integrate(&mut StopAt(0.3), rep.t, &mut y, &mut q, 1.0)
+        .unwrap();
+    assert_eq!(rep.stopped_by_event, None);
+    assert_eq!(rep.events, 0);
+    assert!((y[0] - 1.0).abs() < 1e-12);
+    // RK4 at a fixed step that does not land on 0.3 locates the stop too
+    integrate_to_the_stop(&mut Rk4::<1>::new(0.07, Settings::default()));
 }
