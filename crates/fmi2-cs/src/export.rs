@@ -25,6 +25,36 @@
 /// otherwise visible).
 #[macro_export]
 macro_rules! export_fmi2 {
+    // Internal: each row `name(arguments) -> return = function as typedef;` becomes the export
+    // `name`, which forwards its arguments to `boundary::function::<$model>`, and a compile-time
+    // check of its signature against the header's `typedef`.
+    (@forward $model:ty; $(
+        $(#[$doc:meta])*
+        $name:ident($($arg:ident: $(*$ptr:tt)? $t:ident),* $(,)?) $(-> $ret:ident)?
+            = $target:ident as $typedef:ident;
+    )*) => {
+        $(
+            $(#[$doc])*
+            ///
+            /// # Safety
+            /// Arguments as the FMI 2.0 standard requires.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn $name(
+                $($arg: $(*$ptr)? $crate::export_fmi2!(@type $t)),*
+            ) $(-> $crate::sys::$ret)? {
+                // SAFETY: the importer's arguments are forwarded under the same contract.
+                unsafe { $crate::boundary::$target::<$model>($($arg),*) }
+            }
+        )*
+
+        // Every export has exactly the signature of the FMI 2.0 header typedef.
+        const _: () = {
+            $(let _: $crate::sys::$typedef = Some($name);)*
+        };
+    };
+    // Internal: an argument type of the rows, `usize` or a type of the FMI 2.0 header.
+    (@type usize) => { usize };
+    (@type $t:ident) => { $crate::sys::$t };
     ($model:ty) => {
         /// FMI 2.0 `fmi2GetTypesPlatform`: `"default"`.
         ///
@@ -44,717 +74,217 @@ macro_rules! export_fmi2 {
             $crate::boundary::get_version()
         }
 
-        /// FMI 2.0 `fmi2SetDebugLogging`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SetDebugLogging(
-            c: $crate::sys::fmi2Component,
-            logging_on: $crate::sys::fmi2Boolean,
-            n_categories: usize,
-            categories: *const $crate::sys::fmi2String,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe {
-                $crate::boundary::set_debug_logging::<$model>(
-                    c,
-                    logging_on,
-                    n_categories,
-                    categories,
-                )
-            }
-        }
-
-        /// FMI 2.0 `fmi2Instantiate` (the types the model implements).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2Instantiate(
-            instance_name: $crate::sys::fmi2String,
-            fmu_type: $crate::sys::fmi2Type,
-            fmu_guid: $crate::sys::fmi2String,
-            fmu_resource_location: $crate::sys::fmi2String,
-            functions: *const $crate::sys::fmi2CallbackFunctions,
-            visible: $crate::sys::fmi2Boolean,
-            logging_on: $crate::sys::fmi2Boolean,
-        ) -> $crate::sys::fmi2Component {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe {
-                $crate::boundary::instantiate::<$model>(
-                    instance_name,
-                    fmu_type,
-                    fmu_guid,
-                    fmu_resource_location,
-                    functions,
-                    visible,
-                    logging_on,
-                )
-            }
-        }
-
-        /// FMI 2.0 `fmi2FreeInstance`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2FreeInstance(c: $crate::sys::fmi2Component) {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::free_instance::<$model>(c) }
-        }
-
-        /// FMI 2.0 `fmi2SetupExperiment`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SetupExperiment(
-            c: $crate::sys::fmi2Component,
-            tolerance_defined: $crate::sys::fmi2Boolean,
-            tolerance: $crate::sys::fmi2Real,
-            start_time: $crate::sys::fmi2Real,
-            stop_time_defined: $crate::sys::fmi2Boolean,
-            stop_time: $crate::sys::fmi2Real,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe {
-                $crate::boundary::setup_experiment::<$model>(
-                    c,
-                    tolerance_defined,
-                    tolerance,
-                    start_time,
-                    stop_time_defined,
-                    stop_time,
-                )
-            }
-        }
-
-        /// FMI 2.0 `fmi2EnterInitializationMode`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2EnterInitializationMode(
-            c: $crate::sys::fmi2Component,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::enter_initialization_mode::<$model>(c) }
-        }
-
-        /// FMI 2.0 `fmi2ExitInitializationMode`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2ExitInitializationMode(
-            c: $crate::sys::fmi2Component,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::exit_initialization_mode::<$model>(c) }
-        }
-
-        /// FMI 2.0 `fmi2Terminate`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2Terminate(
-            c: $crate::sys::fmi2Component,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::terminate::<$model>(c) }
-        }
-
-        /// FMI 2.0 `fmi2Reset`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2Reset(
-            c: $crate::sys::fmi2Component,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::reset::<$model>(c) }
-        }
-
-        /// FMI 2.0 `fmi2GetReal`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetReal(
-            c: $crate::sys::fmi2Component,
-            vr: *const $crate::sys::fmi2ValueReference,
-            nvr: usize,
-            value: *mut $crate::sys::fmi2Real,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_real::<$model>(c, vr, nvr, value) }
-        }
-
-        /// FMI 2.0 `fmi2GetInteger`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetInteger(
-            c: $crate::sys::fmi2Component,
-            vr: *const $crate::sys::fmi2ValueReference,
-            nvr: usize,
-            value: *mut $crate::sys::fmi2Integer,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_integer::<$model>(c, vr, nvr, value) }
-        }
-
-        /// FMI 2.0 `fmi2GetBoolean`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetBoolean(
-            c: $crate::sys::fmi2Component,
-            vr: *const $crate::sys::fmi2ValueReference,
-            nvr: usize,
-            value: *mut $crate::sys::fmi2Boolean,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_boolean::<$model>(c, vr, nvr, value) }
-        }
-
-        /// FMI 2.0 `fmi2GetString`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetString(
-            c: $crate::sys::fmi2Component,
-            vr: *const $crate::sys::fmi2ValueReference,
-            nvr: usize,
-            value: *mut $crate::sys::fmi2String,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_string::<$model>(c, vr, nvr, value) }
-        }
-
-        /// FMI 2.0 `fmi2SetReal`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SetReal(
-            c: $crate::sys::fmi2Component,
-            vr: *const $crate::sys::fmi2ValueReference,
-            nvr: usize,
-            value: *const $crate::sys::fmi2Real,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::set_real::<$model>(c, vr, nvr, value) }
-        }
-
-        /// FMI 2.0 `fmi2SetInteger`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SetInteger(
-            c: $crate::sys::fmi2Component,
-            vr: *const $crate::sys::fmi2ValueReference,
-            nvr: usize,
-            value: *const $crate::sys::fmi2Integer,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::set_integer::<$model>(c, vr, nvr, value) }
-        }
-
-        /// FMI 2.0 `fmi2SetBoolean`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SetBoolean(
-            c: $crate::sys::fmi2Component,
-            vr: *const $crate::sys::fmi2ValueReference,
-            nvr: usize,
-            value: *const $crate::sys::fmi2Boolean,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::set_boolean::<$model>(c, vr, nvr, value) }
-        }
-
-        /// FMI 2.0 `fmi2SetString`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SetString(
-            c: $crate::sys::fmi2Component,
-            vr: *const $crate::sys::fmi2ValueReference,
-            nvr: usize,
-            value: *const $crate::sys::fmi2String,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::set_string::<$model>(c, vr, nvr, value) }
-        }
-
-        /// FMI 2.0 `fmi2GetFMUstate`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetFMUstate(
-            c: $crate::sys::fmi2Component,
-            fmu_state: *mut $crate::sys::fmi2FMUstate,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_fmu_state::<$model>(c, fmu_state) }
-        }
-
-        /// FMI 2.0 `fmi2SetFMUstate`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SetFMUstate(
-            c: $crate::sys::fmi2Component,
-            fmu_state: $crate::sys::fmi2FMUstate,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::set_fmu_state::<$model>(c, fmu_state) }
-        }
-
-        /// FMI 2.0 `fmi2FreeFMUstate`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2FreeFMUstate(
-            c: $crate::sys::fmi2Component,
-            fmu_state: *mut $crate::sys::fmi2FMUstate,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::free_fmu_state::<$model>(c, fmu_state) }
-        }
-
-        /// FMI 2.0 `fmi2SerializedFMUstateSize`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-            c: $crate::sys::fmi2Component,
-            fmu_state: $crate::sys::fmi2FMUstate,
-            size: *mut usize,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::serialized_fmu_state_size::<$model>(c, fmu_state, size) }
-        }
-
-        /// FMI 2.0 `fmi2SerializeFMUstate`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SerializeFMUstate(
-            c: $crate::sys::fmi2Component,
-            fmu_state: $crate::sys::fmi2FMUstate,
-            serialized_state: *mut $crate::sys::fmi2Byte,
-            size: usize,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe {
-                $crate::boundary::serialize_fmu_state::<$model>(
-                    c,
-                    fmu_state,
-                    serialized_state,
-                    size,
-                )
-            }
-        }
-
-        /// FMI 2.0 `fmi2DeSerializeFMUstate`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-            c: $crate::sys::fmi2Component,
-            serialized_state: *const $crate::sys::fmi2Byte,
-            size: usize,
-            fmu_state: *mut $crate::sys::fmi2FMUstate,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe {
-                $crate::boundary::deserialize_fmu_state::<$model>(
-                    c,
-                    serialized_state,
-                    size,
-                    fmu_state,
-                )
-            }
-        }
-
-        /// FMI 2.0 `fmi2GetDirectionalDerivative` (finite differences).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-            c: $crate::sys::fmi2Component,
-            v_unknown_ref: *const $crate::sys::fmi2ValueReference,
-            n_unknown: usize,
-            v_known_ref: *const $crate::sys::fmi2ValueReference,
-            n_known: usize,
-            dv_known: *const $crate::sys::fmi2Real,
-            dv_unknown: *mut $crate::sys::fmi2Real,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe {
-                $crate::boundary::get_directional_derivative::<$model>(
-                    c,
-                    v_unknown_ref,
-                    n_unknown,
-                    v_known_ref,
-                    n_known,
-                    dv_known,
-                    dv_unknown,
-                )
-            }
-        }
-
-        /// FMI 2.0 `fmi2SetRealInputDerivatives`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-            c: $crate::sys::fmi2Component,
-            vr: *const $crate::sys::fmi2ValueReference,
-            nvr: usize,
-            order: *const $crate::sys::fmi2Integer,
-            value: *const $crate::sys::fmi2Real,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe {
-                $crate::boundary::set_real_input_derivatives::<$model>(c, vr, nvr, order, value)
-            }
-        }
-
-        /// FMI 2.0 `fmi2GetRealOutputDerivatives`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-            c: $crate::sys::fmi2Component,
-            vr: *const $crate::sys::fmi2ValueReference,
-            nvr: usize,
-            order: *const $crate::sys::fmi2Integer,
-            value: *mut $crate::sys::fmi2Real,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe {
-                $crate::boundary::get_real_output_derivatives::<$model>(c, vr, nvr, order, value)
-            }
-        }
-
-        /// FMI 2.0 `fmi2DoStep` (synchronous).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2DoStep(
-            c: $crate::sys::fmi2Component,
-            current_communication_point: $crate::sys::fmi2Real,
-            communication_step_size: $crate::sys::fmi2Real,
-            no_set_fmu_state_prior_to_current_point: $crate::sys::fmi2Boolean,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe {
-                $crate::boundary::do_step::<$model>(
-                    c,
-                    current_communication_point,
-                    communication_step_size,
-                    no_set_fmu_state_prior_to_current_point,
-                )
-            }
-        }
-
-        /// FMI 2.0 `fmi2CancelStep`: always `fmi2Error` (no asynchronous steps).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2CancelStep(
-            c: $crate::sys::fmi2Component,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::cancel_step::<$model>(c) }
-        }
-
-        /// FMI 2.0 `fmi2GetStatus`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetStatus(
-            c: $crate::sys::fmi2Component,
-            s: $crate::sys::fmi2StatusKind,
-            value: *mut $crate::sys::fmi2Status,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_status::<$model>(c, s, value) }
-        }
-
-        /// FMI 2.0 `fmi2GetRealStatus`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetRealStatus(
-            c: $crate::sys::fmi2Component,
-            s: $crate::sys::fmi2StatusKind,
-            value: *mut $crate::sys::fmi2Real,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_real_status::<$model>(c, s, value) }
-        }
-
-        /// FMI 2.0 `fmi2GetIntegerStatus`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetIntegerStatus(
-            c: $crate::sys::fmi2Component,
-            s: $crate::sys::fmi2StatusKind,
-            value: *mut $crate::sys::fmi2Integer,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_integer_status::<$model>(c, s, value) }
-        }
-
-        /// FMI 2.0 `fmi2GetBooleanStatus`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetBooleanStatus(
-            c: $crate::sys::fmi2Component,
-            s: $crate::sys::fmi2StatusKind,
-            value: *mut $crate::sys::fmi2Boolean,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_boolean_status::<$model>(c, s, value) }
-        }
-
-        /// FMI 2.0 `fmi2GetStringStatus`.
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetStringStatus(
-            c: $crate::sys::fmi2Component,
-            s: $crate::sys::fmi2StatusKind,
-            value: *mut $crate::sys::fmi2String,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_string_status::<$model>(c, s, value) }
-        }
-
-        /// FMI 2.0 `fmi2EnterEventMode` (Model Exchange).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2EnterEventMode(
-            c: $crate::sys::fmi2Component,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::enter_event_mode::<$model>(c) }
-        }
-
-        /// FMI 2.0 `fmi2NewDiscreteStates` (Model Exchange).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2NewDiscreteStates(
-            c: $crate::sys::fmi2Component,
-            event_info: *mut $crate::sys::fmi2EventInfo,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::new_discrete_states::<$model>(c, event_info) }
-        }
-
-        /// FMI 2.0 `fmi2EnterContinuousTimeMode` (Model Exchange).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(
-            c: $crate::sys::fmi2Component,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::enter_continuous_time_mode::<$model>(c) }
-        }
-
-        /// FMI 2.0 `fmi2CompletedIntegratorStep` (Model Exchange).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
-            c: $crate::sys::fmi2Component,
-            no_set_fmu_state_prior_to_current_point: $crate::sys::fmi2Boolean,
-            enter_event_mode: *mut $crate::sys::fmi2Boolean,
-            terminate_simulation: *mut $crate::sys::fmi2Boolean,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe {
-                $crate::boundary::completed_integrator_step::<$model>(
-                    c,
-                    no_set_fmu_state_prior_to_current_point,
-                    enter_event_mode,
-                    terminate_simulation,
-                )
-            }
-        }
-
-        /// FMI 2.0 `fmi2SetTime` (Model Exchange).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SetTime(
-            c: $crate::sys::fmi2Component,
-            time: $crate::sys::fmi2Real,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::set_time::<$model>(c, time) }
-        }
-
-        /// FMI 2.0 `fmi2SetContinuousStates` (Model Exchange).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SetContinuousStates(
-            c: $crate::sys::fmi2Component,
-            x: *const $crate::sys::fmi2Real,
-            nx: usize,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::set_continuous_states::<$model>(c, x, nx) }
-        }
-
-        /// FMI 2.0 `fmi2GetDerivatives` (Model Exchange).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetDerivatives(
-            c: $crate::sys::fmi2Component,
-            derivatives: *mut $crate::sys::fmi2Real,
-            nx: usize,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_derivatives::<$model>(c, derivatives, nx) }
-        }
-
-        /// FMI 2.0 `fmi2GetEventIndicators` (Model Exchange).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetEventIndicators(
-            c: $crate::sys::fmi2Component,
-            event_indicators: *mut $crate::sys::fmi2Real,
-            ni: usize,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_event_indicators::<$model>(c, event_indicators, ni) }
-        }
-
-        /// FMI 2.0 `fmi2GetContinuousStates` (Model Exchange).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetContinuousStates(
-            c: $crate::sys::fmi2Component,
-            x: *mut $crate::sys::fmi2Real,
-            nx: usize,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe { $crate::boundary::get_continuous_states::<$model>(c, x, nx) }
-        }
-
-        /// FMI 2.0 `fmi2GetNominalsOfContinuousStates` (Model Exchange).
-        ///
-        /// # Safety
-        /// Arguments as the FMI 2.0 standard requires.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
-            c: $crate::sys::fmi2Component,
-            x_nominal: *mut $crate::sys::fmi2Real,
-            nx: usize,
-        ) -> $crate::sys::fmi2Status {
-            // SAFETY: the importer's arguments are forwarded under the same contract.
-            unsafe {
-                $crate::boundary::get_nominals_of_continuous_states::<$model>(c, x_nominal, nx)
-            }
-        }
-
-        // Every export has exactly the signature of the FMI 2.0 header typedef.
         const _: () = {
-            use $crate::sys as s;
-            let _: s::fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
-            let _: s::fmi2GetVersionTYPE = Some(fmi2GetVersion);
-            let _: s::fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
-            let _: s::fmi2InstantiateTYPE = Some(fmi2Instantiate);
-            let _: s::fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
-            let _: s::fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
-            let _: s::fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode);
-            let _: s::fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
-            let _: s::fmi2TerminateTYPE = Some(fmi2Terminate);
-            let _: s::fmi2ResetTYPE = Some(fmi2Reset);
-            let _: s::fmi2GetRealTYPE = Some(fmi2GetReal);
-            let _: s::fmi2GetIntegerTYPE = Some(fmi2GetInteger);
-            let _: s::fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
-            let _: s::fmi2GetStringTYPE = Some(fmi2GetString);
-            let _: s::fmi2SetRealTYPE = Some(fmi2SetReal);
-            let _: s::fmi2SetIntegerTYPE = Some(fmi2SetInteger);
-            let _: s::fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
-            let _: s::fmi2SetStringTYPE = Some(fmi2SetString);
-            let _: s::fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
-            let _: s::fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
-            let _: s::fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
-            let _: s::fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize);
-            let _: s::fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
-            let _: s::fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
-            let _: s::fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
-            let _: s::fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
-            let _: s::fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
-            let _: s::fmi2DoStepTYPE = Some(fmi2DoStep);
-            let _: s::fmi2CancelStepTYPE = Some(fmi2CancelStep);
-            let _: s::fmi2GetStatusTYPE = Some(fmi2GetStatus);
-            let _: s::fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
-            let _: s::fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
-            let _: s::fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
-            let _: s::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
-            let _: s::fmi2EnterEventModeTYPE = Some(fmi2EnterEventMode);
-            let _: s::fmi2NewDiscreteStatesTYPE = Some(fmi2NewDiscreteStates);
-            let _: s::fmi2EnterContinuousTimeModeTYPE = Some(fmi2EnterContinuousTimeMode);
-            let _: s::fmi2CompletedIntegratorStepTYPE = Some(fmi2CompletedIntegratorStep);
-            let _: s::fmi2SetTimeTYPE = Some(fmi2SetTime);
-            let _: s::fmi2SetContinuousStatesTYPE = Some(fmi2SetContinuousStates);
-            let _: s::fmi2GetDerivativesTYPE = Some(fmi2GetDerivatives);
-            let _: s::fmi2GetEventIndicatorsTYPE = Some(fmi2GetEventIndicators);
-            let _: s::fmi2GetContinuousStatesTYPE = Some(fmi2GetContinuousStates);
-            let _: s::fmi2GetNominalsOfContinuousStatesTYPE =
-                Some(fmi2GetNominalsOfContinuousStates);
+            let _: $crate::sys::fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
+            let _: $crate::sys::fmi2GetVersionTYPE = Some(fmi2GetVersion);
         };
+
+        $crate::export_fmi2! {
+            @forward $model;
+            /// FMI 2.0 `fmi2SetDebugLogging`.
+            fmi2SetDebugLogging(
+                c: fmi2Component,
+                logging_on: fmi2Boolean,
+                n_categories: usize,
+                categories: *const fmi2String,
+            ) -> fmi2Status = set_debug_logging as fmi2SetDebugLoggingTYPE;
+            /// FMI 2.0 `fmi2Instantiate` (the types the model implements).
+            fmi2Instantiate(
+                instance_name: fmi2String,
+                fmu_type: fmi2Type,
+                fmu_guid: fmi2String,
+                fmu_resource_location: fmi2String,
+                functions: *const fmi2CallbackFunctions,
+                visible: fmi2Boolean,
+                logging_on: fmi2Boolean,
+            ) -> fmi2Component = instantiate as fmi2InstantiateTYPE;
+            /// FMI 2.0 `fmi2FreeInstance`.
+            fmi2FreeInstance(c: fmi2Component) = free_instance as fmi2FreeInstanceTYPE;
+            /// FMI 2.0 `fmi2SetupExperiment`.
+            fmi2SetupExperiment(
+                c: fmi2Component,
+                tolerance_defined: fmi2Boolean,
+                tolerance: fmi2Real,
+                start_time: fmi2Real,
+                stop_time_defined: fmi2Boolean,
+                stop_time: fmi2Real,
+            ) -> fmi2Status = setup_experiment as fmi2SetupExperimentTYPE;
+            /// FMI 2.0 `fmi2EnterInitializationMode`.
+            fmi2EnterInitializationMode(c: fmi2Component)
+                -> fmi2Status = enter_initialization_mode as fmi2EnterInitializationModeTYPE;
+            /// FMI 2.0 `fmi2ExitInitializationMode`.
+            fmi2ExitInitializationMode(c: fmi2Component)
+                -> fmi2Status = exit_initialization_mode as fmi2ExitInitializationModeTYPE;
+            /// FMI 2.0 `fmi2Terminate`.
+            fmi2Terminate(c: fmi2Component) -> fmi2Status = terminate as fmi2TerminateTYPE;
+            /// FMI 2.0 `fmi2Reset`.
+            fmi2Reset(c: fmi2Component) -> fmi2Status = reset as fmi2ResetTYPE;
+            /// FMI 2.0 `fmi2GetReal`.
+            fmi2GetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut fmi2Real,
+            ) -> fmi2Status = get_real as fmi2GetRealTYPE;
+            /// FMI 2.0 `fmi2GetInteger`.
+            fmi2GetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut fmi2Integer,
+            ) -> fmi2Status = get_integer as fmi2GetIntegerTYPE;
+            /// FMI 2.0 `fmi2GetBoolean`.
+            fmi2GetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut fmi2Boolean,
+            ) -> fmi2Status = get_boolean as fmi2GetBooleanTYPE;
+            /// FMI 2.0 `fmi2GetString`.
+            fmi2GetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut fmi2String,
+            ) -> fmi2Status = get_string as fmi2GetStringTYPE;
+            /// FMI 2.0 `fmi2SetReal`.
+            fmi2SetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const fmi2Real,
+            ) -> fmi2Status = set_real as fmi2SetRealTYPE;
+            /// FMI 2.0 `fmi2SetInteger`.
+            fmi2SetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const fmi2Integer,
+            ) -> fmi2Status = set_integer as fmi2SetIntegerTYPE;
+            /// FMI 2.0 `fmi2SetBoolean`.
+            fmi2SetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const fmi2Boolean,
+            ) -> fmi2Status = set_boolean as fmi2SetBooleanTYPE;
+            /// FMI 2.0 `fmi2SetString`.
+            fmi2SetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const fmi2String,
+            ) -> fmi2Status = set_string as fmi2SetStringTYPE;
+            /// FMI 2.0 `fmi2GetFMUstate`.
+            fmi2GetFMUstate(c: fmi2Component, fmu_state: *mut fmi2FMUstate)
+                -> fmi2Status = get_fmu_state as fmi2GetFMUstateTYPE;
+            /// FMI 2.0 `fmi2SetFMUstate`.
+            fmi2SetFMUstate(c: fmi2Component, fmu_state: fmi2FMUstate)
+                -> fmi2Status = set_fmu_state as fmi2SetFMUstateTYPE;
+            /// FMI 2.0 `fmi2FreeFMUstate`.
+            fmi2FreeFMUstate(c: fmi2Component, fmu_state: *mut fmi2FMUstate)
+                -> fmi2Status = free_fmu_state as fmi2FreeFMUstateTYPE;
+            /// FMI 2.0 `fmi2SerializedFMUstateSize`.
+            fmi2SerializedFMUstateSize(c: fmi2Component, fmu_state: fmi2FMUstate, size: *mut usize)
+                -> fmi2Status = serialized_fmu_state_size as fmi2SerializedFMUstateSizeTYPE;
+            /// FMI 2.0 `fmi2SerializeFMUstate`.
+            fmi2SerializeFMUstate(
+                c: fmi2Component,
+                fmu_state: fmi2FMUstate,
+                serialized_state: *mut fmi2Byte,
+                size: usize,
+            ) -> fmi2Status = serialize_fmu_state as fmi2SerializeFMUstateTYPE;
+            /// FMI 2.0 `fmi2DeSerializeFMUstate`.
+            fmi2DeSerializeFMUstate(
+                c: fmi2Component,
+                serialized_state: *const fmi2Byte,
+                size: usize,
+                fmu_state: *mut fmi2FMUstate,
+            ) -> fmi2Status = deserialize_fmu_state as fmi2DeSerializeFMUstateTYPE;
+            /// FMI 2.0 `fmi2GetDirectionalDerivative` (finite differences).
+            fmi2GetDirectionalDerivative(
+                c: fmi2Component,
+                v_unknown_ref: *const fmi2ValueReference,
+                n_unknown: usize,
+                v_known_ref: *const fmi2ValueReference,
+                n_known: usize,
+                dv_known: *const fmi2Real,
+                dv_unknown: *mut fmi2Real,
+            ) -> fmi2Status = get_directional_derivative as fmi2GetDirectionalDerivativeTYPE;
+            /// FMI 2.0 `fmi2SetRealInputDerivatives`.
+            fmi2SetRealInputDerivatives(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                order: *const fmi2Integer,
+                value: *const fmi2Real,
+            ) -> fmi2Status = set_real_input_derivatives as fmi2SetRealInputDerivativesTYPE;
+            /// FMI 2.0 `fmi2GetRealOutputDerivatives`.
+            fmi2GetRealOutputDerivatives(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                order: *const fmi2Integer,
+                value: *mut fmi2Real,
+            ) -> fmi2Status = get_real_output_derivatives as fmi2GetRealOutputDerivativesTYPE;
+            /// FMI 2.0 `fmi2DoStep` (synchronous).
+            fmi2DoStep(
+                c: fmi2Component,
+                current_communication_point: fmi2Real,
+                communication_step_size: fmi2Real,
+                no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+            ) -> fmi2Status = do_step as fmi2DoStepTYPE;
+            /// FMI 2.0 `fmi2CancelStep`: always `fmi2Error` (no asynchronous steps).
+            fmi2CancelStep(c: fmi2Component) -> fmi2Status = cancel_step as fmi2CancelStepTYPE;
+            /// FMI 2.0 `fmi2GetStatus`.
+            fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status)
+                -> fmi2Status = get_status as fmi2GetStatusTYPE;
+            /// FMI 2.0 `fmi2GetRealStatus`.
+            fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real)
+                -> fmi2Status = get_real_status as fmi2GetRealStatusTYPE;
+            /// FMI 2.0 `fmi2GetIntegerStatus`.
+            fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer)
+                -> fmi2Status = get_integer_status as fmi2GetIntegerStatusTYPE;
+            /// FMI 2.0 `fmi2GetBooleanStatus`.
+            fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean)
+                -> fmi2Status = get_boolean_status as fmi2GetBooleanStatusTYPE;
+            /// FMI 2.0 `fmi2GetStringStatus`.
+            fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String)
+                -> fmi2Status = get_string_status as fmi2GetStringStatusTYPE;
+            /// FMI 2.0 `fmi2EnterEventMode` (Model Exchange).
+            fmi2EnterEventMode(c: fmi2Component)
+                -> fmi2Status = enter_event_mode as fmi2EnterEventModeTYPE;
+            /// FMI 2.0 `fmi2NewDiscreteStates` (Model Exchange).
+            fmi2NewDiscreteStates(c: fmi2Component, event_info: *mut fmi2EventInfo)
+                -> fmi2Status = new_discrete_states as fmi2NewDiscreteStatesTYPE;
+            /// FMI 2.0 `fmi2EnterContinuousTimeMode` (Model Exchange).
+            fmi2EnterContinuousTimeMode(c: fmi2Component)
+                -> fmi2Status = enter_continuous_time_mode as fmi2EnterContinuousTimeModeTYPE;
+            /// FMI 2.0 `fmi2CompletedIntegratorStep` (Model Exchange).
+            fmi2CompletedIntegratorStep(
+                c: fmi2Component,
+                no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+                enter_event_mode: *mut fmi2Boolean,
+                terminate_simulation: *mut fmi2Boolean,
+            ) -> fmi2Status = completed_integrator_step as fmi2CompletedIntegratorStepTYPE;
+            /// FMI 2.0 `fmi2SetTime` (Model Exchange).
+            fmi2SetTime(c: fmi2Component, time: fmi2Real)
+                -> fmi2Status = set_time as fmi2SetTimeTYPE;
+            /// FMI 2.0 `fmi2SetContinuousStates` (Model Exchange).
+            fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize)
+                -> fmi2Status = set_continuous_states as fmi2SetContinuousStatesTYPE;
+            /// FMI 2.0 `fmi2GetDerivatives` (Model Exchange).
+            fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize)
+                -> fmi2Status = get_derivatives as fmi2GetDerivativesTYPE;
+            /// FMI 2.0 `fmi2GetEventIndicators` (Model Exchange).
+            fmi2GetEventIndicators(c: fmi2Component, event_indicators: *mut fmi2Real, ni: usize)
+                -> fmi2Status = get_event_indicators as fmi2GetEventIndicatorsTYPE;
+            /// FMI 2.0 `fmi2GetContinuousStates` (Model Exchange).
+            fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize)
+                -> fmi2Status = get_continuous_states as fmi2GetContinuousStatesTYPE;
+            /// FMI 2.0 `fmi2GetNominalsOfContinuousStates` (Model Exchange).
+            fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize)
+                -> fmi2Status = get_nominals_of_continuous_states as fmi2GetNominalsOfContinuousStatesTYPE;
+        }
     };
 }
