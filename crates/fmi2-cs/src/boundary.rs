@@ -170,6 +170,21 @@ unsafe fn with_instance<M: Fmi2Model>(
     }
 }
 
+/// `body` on the live instance `c` if the state machine allows `rule` in its state
+/// ([`Instance::run`]), panics caught ([`with_instance`]).
+///
+/// # Safety
+///
+/// As for [`with_instance`].
+unsafe fn run_rule<M: Fmi2Model>(
+    c: sys::fmi2Component,
+    rule: m::FnRule,
+    body: impl FnOnce(&mut Instance<M>) -> Op<Status>,
+) -> sys::fmi2Status {
+    // SAFETY: forwarded.
+    unsafe { with_instance::<M>(rule.name, c, |inst| flatten(inst.run(rule, body))) }
+}
+
 /// A slice from an input array of the importer; an error naming `what` if it is NULL (or
 /// misaligned) with `n > 0`.
 ///
@@ -425,15 +440,13 @@ pub unsafe fn set_debug_logging<M: Fmi2Model>(
     let rule = m::SET_DEBUG_LOGGING;
     // SAFETY: forwarded; the closure only touches `categories` as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let ptrs = in_slice(s, rule.name, "categories[]", categories, n_categories)?;
-                let mut names = Vec::with_capacity(ptrs.len());
-                for (i, &p) in ptrs.iter().enumerate() {
-                    names.push(str_arg(s, rule.name, &format!("categories[{i}]"), p)?);
-                }
-                s.op_set_debug_logging(logging_on != 0, &names)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let ptrs = in_slice(s, rule.name, "categories[]", categories, n_categories)?;
+            let mut names = Vec::with_capacity(ptrs.len());
+            for (i, &p) in ptrs.iter().enumerate() {
+                names.push(str_arg(s, rule.name, &format!("categories[{i}]"), p)?);
+            }
+            s.op_set_debug_logging(logging_on != 0, &names)
         })
     }
 }
@@ -525,12 +538,10 @@ pub unsafe fn get_real<M: Fmi2Model>(
     let rule = m::GET_REAL;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-                let out = out_slice(s, rule.name, "value[]", value, nvr)?;
-                s.op_get_real(vrs, out)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let out = out_slice(s, rule.name, "value[]", value, nvr)?;
+            s.op_get_real(vrs, out)
         })
     }
 }
@@ -549,12 +560,10 @@ pub unsafe fn get_integer<M: Fmi2Model>(
     let rule = m::GET_INTEGER;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-                let out = out_slice(s, rule.name, "value[]", value, nvr)?;
-                s.op_get_integer(vrs, out)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let out = out_slice(s, rule.name, "value[]", value, nvr)?;
+            s.op_get_integer(vrs, out)
         })
     }
 }
@@ -573,17 +582,15 @@ pub unsafe fn get_boolean<M: Fmi2Model>(
     let rule = m::GET_BOOLEAN;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-                let out = out_slice(s, rule.name, "value[]", value, nvr)?;
-                let mut bools = vec![false; nvr];
-                let status = s.op_get_boolean(vrs, &mut bools)?;
-                for (o, b) in out.iter_mut().zip(bools) {
-                    *o = if b { sys::fmi2True } else { sys::fmi2False } as sys::fmi2Boolean;
-                }
-                Ok(status)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let out = out_slice(s, rule.name, "value[]", value, nvr)?;
+            let mut bools = vec![false; nvr];
+            let status = s.op_get_boolean(vrs, &mut bools)?;
+            for (o, b) in out.iter_mut().zip(bools) {
+                *o = if b { sys::fmi2True } else { sys::fmi2False } as sys::fmi2Boolean;
+            }
+            Ok(status)
         })
     }
 }
@@ -603,16 +610,14 @@ pub unsafe fn get_string<M: Fmi2Model>(
     let rule = m::GET_STRING;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-                let out = out_slice(s, rule.name, "value[]", value, nvr)?;
-                let status = s.op_get_string(vrs)?;
-                for (o, string) in out.iter_mut().zip(s.last_strings()) {
-                    *o = string.as_ptr();
-                }
-                Ok(status)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let out = out_slice(s, rule.name, "value[]", value, nvr)?;
+            let status = s.op_get_string(vrs)?;
+            for (o, string) in out.iter_mut().zip(s.last_strings()) {
+                *o = string.as_ptr();
+            }
+            Ok(status)
         })
     }
 }
@@ -631,12 +636,10 @@ pub unsafe fn set_real<M: Fmi2Model>(
     let rule = m::SET_REAL;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-                let values = in_slice(s, rule.name, "value[]", value, nvr)?;
-                s.op_set_real(vrs, values)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let values = in_slice(s, rule.name, "value[]", value, nvr)?;
+            s.op_set_real(vrs, values)
         })
     }
 }
@@ -655,12 +658,10 @@ pub unsafe fn set_integer<M: Fmi2Model>(
     let rule = m::SET_INTEGER;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-                let values = in_slice(s, rule.name, "value[]", value, nvr)?;
-                s.op_set_integer(vrs, values)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let values = in_slice(s, rule.name, "value[]", value, nvr)?;
+            s.op_set_integer(vrs, values)
         })
     }
 }
@@ -679,13 +680,11 @@ pub unsafe fn set_boolean<M: Fmi2Model>(
     let rule = m::SET_BOOLEAN;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-                let values = in_slice(s, rule.name, "value[]", value, nvr)?;
-                let bools: Vec<bool> = values.iter().map(|&b| b != 0).collect();
-                s.op_set_boolean(vrs, &bools)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let values = in_slice(s, rule.name, "value[]", value, nvr)?;
+            let bools: Vec<bool> = values.iter().map(|&b| b != 0).collect();
+            s.op_set_boolean(vrs, &bools)
         })
     }
 }
@@ -705,18 +704,16 @@ pub unsafe fn set_string<M: Fmi2Model>(
     let rule = m::SET_STRING;
     // SAFETY: forwarded; the arrays and strings are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-                let ptrs = in_slice(s, rule.name, "value[]", value, nvr)?;
-                s.check_settable(rule.name, VarType::String, vrs)?;
-                let mut strings = Vec::with_capacity(nvr);
-                for (i, (&vr, &p)) in vrs.iter().zip(ptrs).enumerate() {
-                    let what = format!("value[{i}] (for {})", s.var_name(VarType::String, vr));
-                    strings.push(str_arg(s, rule.name, &what, p)?);
-                }
-                s.op_set_string(vrs, &strings)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let ptrs = in_slice(s, rule.name, "value[]", value, nvr)?;
+            s.check_settable(rule.name, VarType::String, vrs)?;
+            let mut strings = Vec::with_capacity(nvr);
+            for (i, (&vr, &p)) in vrs.iter().zip(ptrs).enumerate() {
+                let what = format!("value[{i}] (for {})", s.var_name(VarType::String, vr));
+                strings.push(str_arg(s, rule.name, &what, p)?);
+            }
+            s.op_set_string(vrs, &strings)
         })
     }
 }
@@ -752,19 +749,17 @@ pub unsafe fn get_fmu_state<M: Fmi2Model>(
     let rule = m::GET_FMU_STATE;
     // SAFETY: forwarded; `fmu_state` is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let slot = out_value(s, rule.name, "FMUstate", fmu_state)?;
-                let snapshot = s.snapshot();
-                if slot.is_null() {
-                    *slot = s.states.insert(snapshot).as_ptr().cast();
-                } else {
-                    let mut p = registered(s, rule.name, *slot)?;
-                    // SAFETY: a live box owned by the registry, not otherwise borrowed.
-                    *p.as_mut() = snapshot;
-                }
-                Ok(Status::Ok)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let slot = out_value(s, rule.name, "FMUstate", fmu_state)?;
+            let snapshot = s.snapshot();
+            if slot.is_null() {
+                *slot = s.states.insert(snapshot).as_ptr().cast();
+            } else {
+                let mut p = registered(s, rule.name, *slot)?;
+                // SAFETY: a live box owned by the registry, not otherwise borrowed.
+                *p.as_mut() = snapshot;
+            }
+            Ok(Status::Ok)
         })
     }
 }
@@ -781,13 +776,11 @@ pub unsafe fn set_fmu_state<M: Fmi2Model>(
     let rule = m::SET_FMU_STATE;
     // SAFETY: forwarded.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let p = registered(s, rule.name, fmu_state)?;
-                // SAFETY: a live box owned by the registry; `op_restore` does not touch the
-                // registry, so the box stays alive and unaliased during the call.
-                s.op_restore(p.as_ref())
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let p = registered(s, rule.name, fmu_state)?;
+            // SAFETY: a live box owned by the registry; `op_restore` does not touch the
+            // registry, so the box stays alive and unaliased during the call.
+            s.op_restore(p.as_ref())
         })
     }
 }
@@ -804,22 +797,20 @@ pub unsafe fn free_fmu_state<M: Fmi2Model>(
     let rule = m::FREE_FMU_STATE;
     // SAFETY: forwarded; `fmu_state` is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let slot = out_value(s, rule.name, "FMUstate", fmu_state)?;
-                if slot.is_null() {
-                    return Ok(Status::Ok);
-                }
-                if !s.states.remove(*slot) {
-                    let p = *slot;
-                    return s.fail(
-                        rule.name,
-                        format!("*FMUstate {p:p} is not a live FMU state of this instance"),
-                    );
-                }
-                *slot = std::ptr::null_mut();
-                Ok(Status::Ok)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let slot = out_value(s, rule.name, "FMUstate", fmu_state)?;
+            if slot.is_null() {
+                return Ok(Status::Ok);
+            }
+            if !s.states.remove(*slot) {
+                let p = *slot;
+                return s.fail(
+                    rule.name,
+                    format!("*FMUstate {p:p} is not a live FMU state of this instance"),
+                );
+            }
+            *slot = std::ptr::null_mut();
+            Ok(Status::Ok)
         })
     }
 }
@@ -837,14 +828,12 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi2Model>(
     let rule = m::SERIALIZED_FMU_STATE_SIZE;
     // SAFETY: forwarded; `size` is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let p = registered(s, rule.name, fmu_state)?;
-                let out = out_value(s, rule.name, "size", size)?;
-                // SAFETY: a live box owned by the registry, only read here.
-                *out = crate::state_bytes::encode(p.as_ref()).len();
-                Ok(Status::Ok)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let p = registered(s, rule.name, fmu_state)?;
+            let out = out_value(s, rule.name, "size", size)?;
+            // SAFETY: a live box owned by the registry, only read here.
+            *out = crate::state_bytes::encode(p.as_ref()).len();
+            Ok(Status::Ok)
         })
     }
 }
@@ -864,27 +853,25 @@ pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
     let rule = m::SERIALIZE_FMU_STATE;
     // SAFETY: forwarded; the buffer is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let p = registered(s, rule.name, fmu_state)?;
-                // SAFETY: a live box owned by the registry, only read here.
-                let bytes = crate::state_bytes::encode(p.as_ref());
-                if size != bytes.len() {
-                    return s.fail(
-                        rule.name,
-                        format!(
-                            "size = {size}, but the serialized state has {} bytes (see \
-                             fmi2SerializedFMUstateSize)",
-                            bytes.len()
-                        ),
-                    );
-                }
-                let out = out_slice(s, rule.name, "serializedState[]", serialized_state, size)?;
-                for (o, b) in out.iter_mut().zip(&bytes) {
-                    *o = *b as sys::fmi2Byte;
-                }
-                Ok(Status::Ok)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let p = registered(s, rule.name, fmu_state)?;
+            // SAFETY: a live box owned by the registry, only read here.
+            let bytes = crate::state_bytes::encode(p.as_ref());
+            if size != bytes.len() {
+                return s.fail(
+                    rule.name,
+                    format!(
+                        "size = {size}, but the serialized state has {} bytes (see \
+                         fmi2SerializedFMUstateSize)",
+                        bytes.len()
+                    ),
+                );
+            }
+            let out = out_slice(s, rule.name, "serializedState[]", serialized_state, size)?;
+            for (o, b) in out.iter_mut().zip(&bytes) {
+                *o = *b as sys::fmi2Byte;
+            }
+            Ok(Status::Ok)
         })
     }
 }
@@ -907,29 +894,27 @@ pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
     let rule = m::DESERIALIZE_FMU_STATE;
     // SAFETY: forwarded; the buffers are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let bytes = in_slice(
-                    s,
-                    rule.name,
-                    "serializedState[]",
-                    serialized_state.cast::<u8>(),
-                    size,
-                )?;
-                let slot = out_value(s, rule.name, "FMUstate", fmu_state)?;
-                let target = if slot.is_null() {
-                    None
-                } else {
-                    Some(registered(s, rule.name, *slot)?)
-                };
-                let state = s.op_deserialize(bytes)?;
-                match target {
-                    None => *slot = s.states.insert(state).as_ptr().cast(),
-                    // SAFETY: a live box owned by the registry, not otherwise borrowed.
-                    Some(mut p) => *p.as_mut() = state,
-                }
-                Ok(Status::Ok)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let bytes = in_slice(
+                s,
+                rule.name,
+                "serializedState[]",
+                serialized_state.cast::<u8>(),
+                size,
+            )?;
+            let slot = out_value(s, rule.name, "FMUstate", fmu_state)?;
+            let target = if slot.is_null() {
+                None
+            } else {
+                Some(registered(s, rule.name, *slot)?)
+            };
+            let state = s.op_deserialize(bytes)?;
+            match target {
+                None => *slot = s.states.insert(state).as_ptr().cast(),
+                // SAFETY: a live box owned by the registry, not otherwise borrowed.
+                Some(mut p) => *p.as_mut() = state,
+            }
+            Ok(Status::Ok)
         })
     }
 }
@@ -952,14 +937,12 @@ pub unsafe fn get_directional_derivative<M: Fmi2Model>(
     let rule = m::GET_DIRECTIONAL_DERIVATIVE;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let unknowns = in_slice(s, rule.name, "vUnknown_ref[]", v_unknown_ref, n_unknown)?;
-                let knowns = in_slice(s, rule.name, "vKnown_ref[]", v_known_ref, n_known)?;
-                let seed = in_slice(s, rule.name, "dvKnown[]", dv_known, n_known)?;
-                let out = out_slice(s, rule.name, "dvUnknown[]", dv_unknown, n_unknown)?;
-                s.op_directional(unknowns, knowns, seed, out)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let unknowns = in_slice(s, rule.name, "vUnknown_ref[]", v_unknown_ref, n_unknown)?;
+            let knowns = in_slice(s, rule.name, "vKnown_ref[]", v_known_ref, n_known)?;
+            let seed = in_slice(s, rule.name, "dvKnown[]", dv_known, n_known)?;
+            let out = out_slice(s, rule.name, "dvUnknown[]", dv_unknown, n_unknown)?;
+            s.op_directional(unknowns, knowns, seed, out)
         })
     }
 }
@@ -979,13 +962,11 @@ pub unsafe fn set_real_input_derivatives<M: Fmi2Model>(
     let rule = m::SET_REAL_INPUT_DERIVATIVES;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-                let orders = in_slice(s, rule.name, "order[]", order, nvr)?;
-                let values = in_slice(s, rule.name, "value[]", value, nvr)?;
-                s.op_set_input_derivatives(vrs, orders, values)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let orders = in_slice(s, rule.name, "order[]", order, nvr)?;
+            let values = in_slice(s, rule.name, "value[]", value, nvr)?;
+            s.op_set_input_derivatives(vrs, orders, values)
         })
     }
 }
@@ -1005,13 +986,11 @@ pub unsafe fn get_real_output_derivatives<M: Fmi2Model>(
     let rule = m::GET_REAL_OUTPUT_DERIVATIVES;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-                let orders = in_slice(s, rule.name, "order[]", order, nvr)?;
-                let out = out_slice(s, rule.name, "value[]", value, nvr)?;
-                s.op_get_output_derivatives(vrs, orders, out)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let orders = in_slice(s, rule.name, "order[]", order, nvr)?;
+            let out = out_slice(s, rule.name, "value[]", value, nvr)?;
+            s.op_get_output_derivatives(vrs, orders, out)
         })
     }
 }
@@ -1062,12 +1041,10 @@ pub unsafe fn get_status<M: Fmi2Model>(
     let rule = m::GET_STATUS;
     // SAFETY: forwarded; `value` is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let out = out_value(s, rule.name, "value", value)?;
-                *out = s.op_get_status(kind)?.to_raw();
-                Ok(Status::Ok)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let out = out_value(s, rule.name, "value", value)?;
+            *out = s.op_get_status(kind)?.to_raw();
+            Ok(Status::Ok)
         })
     }
 }
@@ -1085,12 +1062,10 @@ pub unsafe fn get_real_status<M: Fmi2Model>(
     let rule = m::GET_REAL_STATUS;
     // SAFETY: forwarded; `value` is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let out = out_value(s, rule.name, "value", value)?;
-                *out = s.op_get_real_status(kind)?;
-                Ok(Status::Ok)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let out = out_value(s, rule.name, "value", value)?;
+            *out = s.op_get_real_status(kind)?;
+            Ok(Status::Ok)
         })
     }
 }
@@ -1108,12 +1083,10 @@ pub unsafe fn get_integer_status<M: Fmi2Model>(
     let rule = m::GET_INTEGER_STATUS;
     // SAFETY: forwarded; `value` is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let out = out_value(s, rule.name, "value", value)?;
-                *out = s.op_get_integer_status(kind)?;
-                Ok(Status::Ok)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let out = out_value(s, rule.name, "value", value)?;
+            *out = s.op_get_integer_status(kind)?;
+            Ok(Status::Ok)
         })
     }
 }
@@ -1131,13 +1104,11 @@ pub unsafe fn get_boolean_status<M: Fmi2Model>(
     let rule = m::GET_BOOLEAN_STATUS;
     // SAFETY: forwarded; `value` is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let out = out_value(s, rule.name, "value", value)?;
-                let b = s.op_get_boolean_status(kind)?;
-                *out = if b { sys::fmi2True } else { sys::fmi2False } as sys::fmi2Boolean;
-                Ok(Status::Ok)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let out = out_value(s, rule.name, "value", value)?;
+            let b = s.op_get_boolean_status(kind)?;
+            *out = if b { sys::fmi2True } else { sys::fmi2False } as sys::fmi2Boolean;
+            Ok(Status::Ok)
         })
     }
 }
@@ -1155,12 +1126,10 @@ pub unsafe fn get_string_status<M: Fmi2Model>(
     let rule = m::GET_STRING_STATUS;
     // SAFETY: forwarded; `value` is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                out_value(s, rule.name, "value", value)?;
-                s.op_get_string_status(kind)?;
-                Ok(Status::Ok)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            out_value(s, rule.name, "value", value)?;
+            s.op_get_string_status(kind)?;
+            Ok(Status::Ok)
         })
     }
 }
@@ -1189,24 +1158,20 @@ pub unsafe fn new_discrete_states<M: Fmi2Model>(
     let rule = m::NEW_DISCRETE_STATES;
     // SAFETY: forwarded; `event_info` is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let out = out_value(s, rule.name, "fmi2eventInfo", event_info)?;
-                let info = s.op_new_discrete_states()?;
-                *out = sys::fmi2EventInfo {
-                    newDiscreteStatesNeeded: boolean(info.new_discrete_states_needed),
-                    terminateSimulation: boolean(info.terminate_simulation),
-                    nominalsOfContinuousStatesChanged: boolean(
-                        info.nominals_of_continuous_states_changed,
-                    ),
-                    valuesOfContinuousStatesChanged: boolean(
-                        info.values_of_continuous_states_changed,
-                    ),
-                    nextEventTimeDefined: boolean(info.next_event_time.is_some()),
-                    nextEventTime: info.next_event_time.unwrap_or(0.0),
-                };
-                Ok(Status::Ok)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let out = out_value(s, rule.name, "fmi2eventInfo", event_info)?;
+            let info = s.op_new_discrete_states()?;
+            *out = sys::fmi2EventInfo {
+                newDiscreteStatesNeeded: boolean(info.new_discrete_states_needed),
+                terminateSimulation: boolean(info.terminate_simulation),
+                nominalsOfContinuousStatesChanged: boolean(
+                    info.nominals_of_continuous_states_changed,
+                ),
+                valuesOfContinuousStatesChanged: boolean(info.values_of_continuous_states_changed),
+                nextEventTimeDefined: boolean(info.next_event_time.is_some()),
+                nextEventTime: info.next_event_time.unwrap_or(0.0),
+            };
+            Ok(Status::Ok)
         })
     }
 }
@@ -1245,17 +1210,14 @@ pub unsafe fn completed_integrator_step<M: Fmi2Model>(
     let rule = m::COMPLETED_INTEGRATOR_STEP;
     // SAFETY: forwarded; the two pointers are used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let enter = out_value(s, rule.name, "enterEventMode", enter_event_mode)?;
-                let terminate =
-                    out_value(s, rule.name, "terminateSimulation", terminate_simulation)?;
-                let event =
-                    s.op_completed_integrator_step(no_set_fmu_state_prior_to_current_point != 0)?;
-                *enter = boolean(event);
-                *terminate = boolean(false);
-                Ok(Status::Ok)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let enter = out_value(s, rule.name, "enterEventMode", enter_event_mode)?;
+            let terminate = out_value(s, rule.name, "terminateSimulation", terminate_simulation)?;
+            let event =
+                s.op_completed_integrator_step(no_set_fmu_state_prior_to_current_point != 0)?;
+            *enter = boolean(event);
+            *terminate = boolean(false);
+            Ok(Status::Ok)
         })
     }
 }
@@ -1287,11 +1249,9 @@ pub unsafe fn set_continuous_states<M: Fmi2Model>(
     let rule = m::SET_CONTINUOUS_STATES;
     // SAFETY: forwarded; the array is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let x = in_slice(s, rule.name, "x[]", x, nx)?;
-                s.op_set_continuous_states(x)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let x = in_slice(s, rule.name, "x[]", x, nx)?;
+            s.op_set_continuous_states(x)
         })
     }
 }
@@ -1310,11 +1270,9 @@ pub unsafe fn get_derivatives<M: Fmi2Model>(
     let rule = m::GET_DERIVATIVES;
     // SAFETY: forwarded; the array is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let out = out_slice(s, rule.name, "derivatives[]", derivatives, nx)?;
-                s.op_get_derivatives(out)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let out = out_slice(s, rule.name, "derivatives[]", derivatives, nx)?;
+            s.op_get_derivatives(out)
         })
     }
 }
@@ -1333,11 +1291,9 @@ pub unsafe fn get_event_indicators<M: Fmi2Model>(
     let rule = m::GET_EVENT_INDICATORS;
     // SAFETY: forwarded; the array is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let out = out_slice(s, rule.name, "eventIndicators[]", event_indicators, ni)?;
-                s.op_get_event_indicators(out)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let out = out_slice(s, rule.name, "eventIndicators[]", event_indicators, ni)?;
+            s.op_get_event_indicators(out)
         })
     }
 }
@@ -1356,11 +1312,9 @@ pub unsafe fn get_continuous_states<M: Fmi2Model>(
     let rule = m::GET_CONTINUOUS_STATES;
     // SAFETY: forwarded; the array is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let out = out_slice(s, rule.name, "x[]", x, nx)?;
-                s.op_get_continuous_states(out)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let out = out_slice(s, rule.name, "x[]", x, nx)?;
+            s.op_get_continuous_states(out)
         })
     }
 }
@@ -1379,11 +1333,9 @@ pub unsafe fn get_nominals_of_continuous_states<M: Fmi2Model>(
     let rule = m::GET_NOMINALS_OF_CONTINUOUS_STATES;
     // SAFETY: forwarded; the array is used as the contract allows.
     unsafe {
-        with_instance::<M>(rule.name, c, |inst| {
-            flatten(inst.run(rule, |s| {
-                let out = out_slice(s, rule.name, "x_nominal[]", x_nominal, nx)?;
-                s.op_get_nominals(out)
-            }))
+        run_rule::<M>(c, rule, |s| {
+            let out = out_slice(s, rule.name, "x_nominal[]", x_nominal, nx)?;
+            s.op_get_nominals(out)
         })
     }
 }
