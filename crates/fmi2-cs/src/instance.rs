@@ -661,17 +661,20 @@ impl<M: Fmi2Model> Instance<M> {
     // ---------------------------------------------------------------------------------------
     // Getters and setters
 
-    /// `fmi2GetReal`.
-    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
-        flatten(self.run(m::GET_REAL, |s| s.op_get_real(vrs, values)))
-    }
-
-    pub(crate) fn op_get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Op<Status> {
-        let name = m::GET_REAL.name;
+    /// Reads the variables `vrs` of type `ty` into `values`, each by `read` (for the getter
+    /// `name`): every one must be readable, and the lengths must agree.
+    fn read_into<T>(
+        &mut self,
+        name: &'static str,
+        ty: VarType,
+        vrs: &[u32],
+        values: &mut [T],
+        read: fn(&mut M, u32) -> Result<T, String>,
+    ) -> Op<Status> {
         self.same_len(name, vrs.len(), values.len())?;
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let info = self.readable(name, VarType::Real, vr)?;
-            *out = match self.model.get_real(vr) {
+            let info = self.readable(name, ty, vr)?;
+            *out = match read(&mut self.model, vr) {
                 Ok(v) => v,
                 Err(e) => {
                     return self.fail(name, format_args!("{} cannot be read: {e}", info.name));
@@ -679,6 +682,35 @@ impl<M: Fmi2Model> Instance<M> {
             };
         }
         Ok(Status::Ok)
+    }
+
+    /// Sets the variables `vrs` of type `ty`, already checked, to `values`, each by `write`
+    /// (for the setter `name`), and traces each.
+    fn write_checked<T: Copy + std::fmt::Display>(
+        &mut self,
+        name: &'static str,
+        ty: VarType,
+        vrs: &[u32],
+        values: &[T],
+        write: fn(&mut M, u32, T) -> Result<(), String>,
+    ) -> Op<Status> {
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.known(ty, vr);
+            self.trace(|| format!("{name}: {} = {x}", v.name));
+            if let Err(e) = write(&mut self.model, vr, x) {
+                return self.fail(name, format!("{} = {x}: {e}", v.name));
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2GetReal`.
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
+        flatten(self.run(m::GET_REAL, |s| s.op_get_real(vrs, values)))
+    }
+
+    pub(crate) fn op_get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Op<Status> {
+        self.read_into(m::GET_REAL.name, VarType::Real, vrs, values, M::get_real)
     }
 
     /// `fmi2GetInteger`.
@@ -687,18 +719,13 @@ impl<M: Fmi2Model> Instance<M> {
     }
 
     pub(crate) fn op_get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Op<Status> {
-        let name = m::GET_INTEGER.name;
-        self.same_len(name, vrs.len(), values.len())?;
-        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let info = self.readable(name, VarType::Integer, vr)?;
-            *out = match self.model.get_integer(vr) {
-                Ok(v) => v,
-                Err(e) => {
-                    return self.fail(name, format_args!("{} cannot be read: {e}", info.name));
-                }
-            };
-        }
-        Ok(Status::Ok)
+        self.read_into(
+            m::GET_INTEGER.name,
+            VarType::Integer,
+            vrs,
+            values,
+            M::get_integer,
+        )
     }
 
     /// `fmi2GetBoolean`.
@@ -707,18 +734,13 @@ impl<M: Fmi2Model> Instance<M> {
     }
 
     pub(crate) fn op_get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Op<Status> {
-        let name = m::GET_BOOLEAN.name;
-        self.same_len(name, vrs.len(), values.len())?;
-        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let info = self.readable(name, VarType::Boolean, vr)?;
-            *out = match self.model.get_boolean(vr) {
-                Ok(v) => v,
-                Err(e) => {
-                    return self.fail(name, format_args!("{} cannot be read: {e}", info.name));
-                }
-            };
-        }
-        Ok(Status::Ok)
+        self.read_into(
+            m::GET_BOOLEAN.name,
+            VarType::Boolean,
+            vrs,
+            values,
+            M::get_boolean,
+        )
     }
 
     /// `fmi2GetString`: the values are in [`Instance::last_strings`] afterwards.
@@ -792,14 +814,7 @@ impl<M: Fmi2Model> Instance<M> {
                 return self.fail(name, e);
             }
         }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let v = self.known(VarType::Integer, vr);
-            self.trace(|| format!("{name}: {} = {x}", v.name));
-            if let Err(e) = self.model.set_integer(vr, x) {
-                return self.fail(name, format!("{} = {x}: {e}", v.name));
-            }
-        }
-        Ok(Status::Ok)
+        self.write_checked(name, VarType::Integer, vrs, values, M::set_integer)
     }
 
     /// `fmi2SetBoolean`.
@@ -813,14 +828,7 @@ impl<M: Fmi2Model> Instance<M> {
         for (&vr, x) in vrs.iter().zip(values) {
             self.settable_to(name, VarType::Boolean, vr, Some(x))?;
         }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let v = self.known(VarType::Boolean, vr);
-            self.trace(|| format!("{name}: {} = {x}", v.name));
-            if let Err(e) = self.model.set_boolean(vr, x) {
-                return self.fail(name, format!("{} = {x}: {e}", v.name));
-            }
-        }
-        Ok(Status::Ok)
+        self.write_checked(name, VarType::Boolean, vrs, values, M::set_boolean)
     }
 
     /// `fmi2SetString`.
