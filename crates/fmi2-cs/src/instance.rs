@@ -1446,12 +1446,8 @@ impl<M: Fmi2Model> Instance<M> {
 
     pub(crate) fn op_get_continuous_states(&mut self, x: &mut [f64]) -> Op<Status> {
         let name = m::GET_CONTINUOUS_STATES.name;
-        self.count(name, "nx", x.len(), M::N_STATES)?;
-        if let Err(e) = self.model.get_continuous_states(x) {
-            return Err(self.model_failure(name, e, true));
-        }
-        self.returned(name, "x", x, f64::is_finite, "a finite number")?;
-        Ok(Status::Ok)
+        let get = M::get_continuous_states;
+        self.finite_from_model(name, ("nx", M::N_STATES), "x", x, get)
     }
 
     /// `fmi2GetDerivatives`: `dx.len()` must be `N_STATES`; non-finite derivatives are refused.
@@ -1461,12 +1457,8 @@ impl<M: Fmi2Model> Instance<M> {
 
     pub(crate) fn op_get_derivatives(&mut self, dx: &mut [f64]) -> Op<Status> {
         let name = m::GET_DERIVATIVES.name;
-        self.count(name, "nx", dx.len(), M::N_STATES)?;
-        if let Err(e) = self.model.get_derivatives(dx) {
-            return Err(self.model_failure(name, e, true));
-        }
-        self.returned(name, "derivatives", dx, f64::is_finite, "a finite number")?;
-        Ok(Status::Ok)
+        let get = M::get_derivatives;
+        self.finite_from_model(name, ("nx", M::N_STATES), "derivatives", dx, get)
     }
 
     /// `fmi2GetEventIndicators`: `z.len()` must be `N_EVENT_INDICATORS`.
@@ -1476,17 +1468,32 @@ impl<M: Fmi2Model> Instance<M> {
 
     pub(crate) fn op_get_event_indicators(&mut self, z: &mut [f64]) -> Op<Status> {
         let name = m::GET_EVENT_INDICATORS.name;
-        self.count(name, "ni", z.len(), M::N_EVENT_INDICATORS)?;
-        if let Err(e) = self.model.get_event_indicators(z) {
-            return Err(self.model_failure(name, e, true));
-        }
-        self.returned(
+        let get = M::get_event_indicators;
+        self.finite_from_model(
             name,
+            ("ni", M::N_EVENT_INDICATORS),
             "eventIndicators",
             z,
-            f64::is_finite,
-            "a finite number",
-        )?;
+            get,
+        )
+    }
+
+    /// The array `out` (`what`) filled by the model's `get` for `name`: its length must be
+    /// `len = (the C length argument, its declared value)`, a model error may discard, and
+    /// every element must be a finite number. (The nominals differ: positive, and no discard.)
+    fn finite_from_model(
+        &mut self,
+        name: &'static str,
+        len: (&str, usize),
+        what: &str,
+        out: &mut [f64],
+        get: fn(&mut M, &mut [f64]) -> Result<(), ModelError>,
+    ) -> Op<Status> {
+        self.count(name, len.0, out.len(), len.1)?;
+        if let Err(e) = get(&mut self.model, out) {
+            return Err(self.model_failure(name, e, true));
+        }
+        self.returned(name, what, out, f64::is_finite, "a finite number")?;
         Ok(Status::Ok)
     }
 
