@@ -293,98 +293,43 @@ fn instantiate_refusals_return_null_and_log() {
             .join("\n")
     };
 
-    assert!(
-        inst(
-            c"me".as_ptr(),
-            sys::fmi2Type_fmi2ModelExchange,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &*callbacks
-        )
-        .is_null()
-    );
-    let l = log_of(&rec);
-    assert!(
-        l.contains("fmi2Instantiate")
-            && l.contains("fmi2ModelExchange")
-            && l.contains("logStatusError"),
-        "{l}"
-    );
-
-    assert!(
-        inst(
-            c"g".as_ptr(),
-            cs,
-            c"{other}".as_ptr(),
-            std::ptr::null(),
-            &*callbacks
-        )
-        .is_null()
-    );
-    let l = log_of(&rec);
-    assert!(
-        l.contains("{other}") && l.contains(GUID),
-        "both GUIDs logged: {l}"
-    );
-
-    assert!(
-        inst(
-            std::ptr::null(),
-            cs,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &*callbacks
-        )
-        .is_null()
-    );
-    assert!(log_of(&rec).contains("instanceName is NULL"));
-
-    assert!(
-        inst(
-            c"n".as_ptr(),
-            cs,
-            std::ptr::null(),
-            std::ptr::null(),
-            &*callbacks
-        )
-        .is_null()
-    );
-    assert!(log_of(&rec).contains("fmuGUID is NULL"));
-
-    assert!(
-        inst(
-            c"r".as_ptr(),
-            cs,
-            guid.as_ptr(),
-            c"file:///refuse".as_ptr(),
-            &*callbacks
-        )
-        .is_null()
-    );
-    assert!(log_of(&rec).contains("Toy refuses the resource location"));
-
-    assert!(
-        inst(
-            c"f".as_ptr(),
-            cs,
-            guid.as_ptr(),
-            std::ptr::null(),
-            std::ptr::null()
-        )
-        .is_null()
-    );
     let mut no_logger = *callbacks;
     no_logger.logger = None;
-    assert!(
-        inst(
-            c"l".as_ptr(),
-            cs,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &no_logger
-        )
-        .is_null()
+    // A refused call (instance name, type, GUID, resource location, callbacks) and what its log
+    // must contain (without functions or without a logger nothing can be logged).
+    let refused = |name, ty, fmu_guid, res, f, expected: &[&str]| {
+        assert!(inst(name, ty, fmu_guid, res, f).is_null(), "{expected:?}");
+        let l = log_of(&rec);
+        assert!(
+            expected.iter().all(|e| l.contains(e)),
+            "{expected:?} in {l}"
+        );
+    };
+    let (g, null, logged) = (guid.as_ptr(), std::ptr::null(), &*callbacks as *const _);
+    let me = sys::fmi2Type_fmi2ModelExchange;
+    let wrong_type = ["fmi2Instantiate", "fmi2ModelExchange", "logStatusError"];
+    refused(c"me".as_ptr(), me, g, null, logged, &wrong_type);
+    refused(
+        c"g".as_ptr(),
+        cs,
+        c"{other}".as_ptr(),
+        null,
+        logged,
+        &["{other}", GUID],
     );
+    refused(null, cs, g, null, logged, &["instanceName is NULL"]);
+    refused(c"n".as_ptr(), cs, null, null, logged, &["fmuGUID is NULL"]);
+    let refusing = c"file:///refuse".as_ptr();
+    refused(
+        c"r".as_ptr(),
+        cs,
+        g,
+        refusing,
+        logged,
+        &["Toy refuses the resource location"],
+    );
+    refused(c"f".as_ptr(), cs, g, null, std::ptr::null(), &[]);
+    refused(c"l".as_ptr(), cs, g, null, &no_logger, &[]);
 
     // Accepted resource forms, and NULL allocators.
     let mut no_alloc = *callbacks;
