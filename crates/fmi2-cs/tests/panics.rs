@@ -174,19 +174,25 @@ fn only_free_remains(inst: &Inst) {
     }
 }
 
-#[test]
-fn panic_in_do_step_is_fatal_not_an_abort() {
+/// A running instance with `u` set: its step is fatal, logged with every one of `expected`, and
+/// only freeing it remains.
+fn fatal_step(u: f64, expected: &[&str]) {
     let inst = running();
     // SAFETY: live instance.
     unsafe {
-        assert_eq!(fmi2SetReal(inst.c, &U, 1, &1.5), OK);
+        assert_eq!(fmi2SetReal(inst.c, &U, 1, &u), OK);
         assert_eq!(fmi2DoStep(inst.c, 0.0, 0.1, 0), FATAL);
     }
-    fatal_logged(
-        &inst.rec,
+    fatal_logged(&inst.rec, expected);
+    only_free_remains(&inst);
+}
+
+#[test]
+fn panic_in_do_step_is_fatal_not_an_abort() {
+    fatal_step(
+        1.5,
         &["fmi2DoStep", "panic in the FMU", "index out of bounds"],
     );
-    only_free_remains(&inst);
 }
 
 #[test]
@@ -223,14 +229,7 @@ fn unimplemented_integer_getter_is_an_error_not_a_value() {
 
 #[test]
 fn model_reported_fatal_error() {
-    let inst = running();
-    // SAFETY: live instance.
-    unsafe {
-        assert_eq!(fmi2SetReal(inst.c, &U, 1, &3.0), OK);
-        assert_eq!(fmi2DoStep(inst.c, 0.0, 0.1, 0), FATAL);
-    }
-    fatal_logged(&inst.rec, &["fmi2DoStep: u = 3 broke the model at t = 0"]);
-    only_free_remains(&inst);
+    fatal_step(3.0, &["fmi2DoStep: u = 3 broke the model at t = 0"]);
 }
 
 #[test]
