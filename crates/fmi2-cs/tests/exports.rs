@@ -67,6 +67,32 @@ fn exports_exactly_the_fmi2_functions() {
     assert_eq!(names, expected);
 }
 
+/// An instance `name` of the example FMU of type `ty` through the loaded library (NULL if
+/// refused; `fmi2FreeInstance` frees it).
+///
+/// # Safety
+///
+/// `callbacks` outlives the instance.
+unsafe fn instantiate(
+    fmu: &fmi2_cs::testing::LoadedFmu,
+    name: &std::ffi::CStr,
+    ty: sys::fmi2Type,
+    callbacks: &sys::fmi2CallbackFunctions,
+) -> sys::fmi2Component {
+    // SAFETY: valid strings and callbacks, as the standard requires.
+    unsafe {
+        (fmu.fmi2Instantiate)(
+            name.as_ptr(),
+            ty,
+            c"{8c4e810f-3df3-4a00-8276-176fa3c9f000}".as_ptr(),
+            std::ptr::null(),
+            callbacks,
+            0,
+            0,
+        )
+    }
+}
+
 #[test]
 fn every_function_resolves_and_a_simulation_runs() {
     let path = library_path();
@@ -78,76 +104,40 @@ fn every_function_resolves_and_a_simulation_runs() {
             unsafe { lib.get(name.as_bytes()) };
         assert!(sym.is_ok(), "{name} does not resolve");
     }
-    // SAFETY: the symbols have the FMI 2.0 signatures (checked at compile time by the macro).
+    // The simulation through the same symbols, each typed by the standard's typedef.
+    let fmu = fmi2_cs::testing::LoadedFmu::load(&path).unwrap();
+    let rec = recorder::Recorder::default();
+    let cb = recorder::callbacks(Some(&rec));
+    // SAFETY: the functions of the loaded library, called as the standard requires.
     unsafe {
-        let instantiate: Symbol<
-            '_,
-            unsafe extern "C" fn(
-                sys::fmi2String,
-                sys::fmi2Type,
-                sys::fmi2String,
-                sys::fmi2String,
-                *const sys::fmi2CallbackFunctions,
-                sys::fmi2Boolean,
-                sys::fmi2Boolean,
-            ) -> sys::fmi2Component,
-        > = lib.get(b"fmi2Instantiate").unwrap();
-        let setup: Symbol<
-            '_,
-            unsafe extern "C" fn(sys::fmi2Component, i32, f64, f64, i32, f64) -> u32,
-        > = lib.get(b"fmi2SetupExperiment").unwrap();
-        let enter: Symbol<'_, unsafe extern "C" fn(sys::fmi2Component) -> u32> =
-            lib.get(b"fmi2EnterInitializationMode").unwrap();
-        let exit: Symbol<'_, unsafe extern "C" fn(sys::fmi2Component) -> u32> =
-            lib.get(b"fmi2ExitInitializationMode").unwrap();
-        let set_real: Symbol<
-            '_,
-            unsafe extern "C" fn(sys::fmi2Component, *const u32, usize, *const f64) -> u32,
-        > = lib.get(b"fmi2SetReal").unwrap();
-        let get_real: Symbol<
-            '_,
-            unsafe extern "C" fn(sys::fmi2Component, *const u32, usize, *mut f64) -> u32,
-        > = lib.get(b"fmi2GetReal").unwrap();
-        let do_step: Symbol<'_, unsafe extern "C" fn(sys::fmi2Component, f64, f64, i32) -> u32> =
-            lib.get(b"fmi2DoStep").unwrap();
-        let free: Symbol<'_, unsafe extern "C" fn(sys::fmi2Component)> =
-            lib.get(b"fmi2FreeInstance").unwrap();
-
-        let rec = recorder::Recorder::default();
-        let cb = recorder::callbacks(Some(&rec));
-        let c = instantiate(
-            c"lag".as_ptr(),
-            sys::fmi2Type_fmi2CoSimulation,
-            c"{8c4e810f-3df3-4a00-8276-176fa3c9f000}".as_ptr(),
-            std::ptr::null(),
-            &*cb,
-            0,
-            0,
-        );
+        let c = instantiate(&fmu, c"lag", sys::fmi2Type_fmi2CoSimulation, &cb);
         assert!(!c.is_null(), "{:?}", rec.all());
-        assert_eq!(setup(c, 0, 0.0, 0.0, 0, 0.0), 0);
-        assert_eq!(set_real(c, &0, 1, &0.5), 0); // tau
-        assert_eq!(enter(c), 0);
-        assert_eq!(exit(c), 0);
-        assert_eq!(set_real(c, &1, 1, &1.0), 0); // u
+        assert_eq!((fmu.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0), 0);
+        assert_eq!((fmu.fmi2SetReal)(c, &0, 1, &0.5), 0); // tau
+        assert_eq!((fmu.fmi2EnterInitializationMode)(c), 0);
+        assert_eq!((fmu.fmi2ExitInitializationMode)(c), 0);
+        assert_eq!((fmu.fmi2SetReal)(c, &1, 1, &1.0), 0); // u
         let mut t = 0.0;
         let mut expected = 0.0f64;
         for _ in 0..10 {
-            assert_eq!(do_step(c, t, 0.05, 1), 0);
+            assert_eq!((fmu.fmi2DoStep)(c, t, 0.05, 1), 0);
             expected = 1.0 + (expected - 1.0) * (-0.05f64 / 0.5).exp();
             t += 0.05;
         }
         let mut y = 0.0;
-        assert_eq!(get_real(c, &2, 1, &mut y), 0);
+        assert_eq!((fmu.fmi2GetReal)(c, &2, 1, &mut y), 0);
         assert_eq!(y, expected);
         // An error through the loaded library is logged through the recorder.
-        assert_eq!(set_real(c, &1, 1, &f64::NAN), sys::fmi2Status_fmi2Error);
+        assert_eq!(
+            (fmu.fmi2SetReal)(c, &1, 1, &f64::NAN),
+            sys::fmi2Status_fmi2Error
+        );
         assert!(
             rec.all()
                 .iter()
                 .any(|r| r.message == "fmi2SetReal: u = NaN is not a finite number")
         );
-        free(c);
+        (fmu.fmi2FreeInstance)(c);
         assert!(rec.violations().is_empty());
     }
 }
@@ -162,15 +152,7 @@ fn a_model_exchange_simulation_through_the_loaded_library() {
     let cb = recorder::callbacks(Some(&rec));
     // SAFETY: the functions of the loaded library, called as the standard requires.
     unsafe {
-        let c = (fmu.fmi2Instantiate)(
-            c"lag-me".as_ptr(),
-            sys::fmi2Type_fmi2ModelExchange,
-            c"{8c4e810f-3df3-4a00-8276-176fa3c9f000}".as_ptr(),
-            std::ptr::null(),
-            &*cb,
-            0,
-            0,
-        );
+        let c = instantiate(&fmu, c"lag-me", sys::fmi2Type_fmi2ModelExchange, &cb);
         assert!(!c.is_null(), "{:?}", rec.all());
         let (tau, h) = (0.5, 0.01);
         assert_eq!((fmu.fmi2SetReal)(c, &0, 1, &tau), 0);
