@@ -21,6 +21,15 @@ fn refusal(edited: &str) -> String {
     load_str(&with_current_guid(edited), "small.xml").expect_err("the edit must be refused")
 }
 
+/// The fixture with `from` replaced by `to` is refused, with every one of `expected` in the
+/// message.
+fn refused_edit(from: &str, to: &str, expected: &[&str]) {
+    let e = refusal(&RAW.replace(from, to));
+    for x in expected {
+        assert!(e.contains(x), "{x:?} not in: {e}");
+    }
+}
+
 /// A fresh, empty directory under the target directory's tmp dir.
 fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -63,74 +72,84 @@ fn malformed_xml_is_refused() {
 
 #[test]
 fn duplicate_value_reference_is_refused() {
-    let e = refusal(&RAW.replace("valueReference=\"1001\"", "valueReference=\"1000\""));
-    assert!(e.contains("valueReference 1000"), "{e}");
-    assert!(e.contains("g.a"), "{e}");
+    refused_edit(
+        "valueReference=\"1001\"",
+        "valueReference=\"1000\"",
+        &["valueReference 1000", "g.a"],
+    );
 }
 
 #[test]
 fn duplicate_name_is_refused() {
-    let e = refusal(&RAW.replace("name=\"g.k\"", "name=\"g.a\""));
-    assert!(e.contains("`g.a` is also defined"), "{e}");
+    refused_edit("name=\"g.k\"", "name=\"g.a\"", &["`g.a` is also defined"]);
 }
 
 #[test]
 fn output_missing_from_model_structure_is_refused() {
-    let e = refusal(&RAW.replace("      <Unknown index=\"3\" dependencies=\"\"/>\n", ""));
-    assert!(
-        e.contains("output `n` (index 3) is missing from <ModelStructure><Outputs>"),
-        "{e}"
+    refused_edit(
+        "      <Unknown index=\"3\" dependencies=\"\"/>\n",
+        "",
+        &["output `n` (index 3) is missing from <ModelStructure><Outputs>"],
     );
 }
 
 #[test]
 fn wrong_initial_unknowns_are_refused() {
-    let e = refusal(&RAW.replace(
+    refused_edit(
         "      <Unknown index=\"3\"/>\n    </InitialUnknowns>",
         "      <Unknown index=\"3\"/>\n      <Unknown index=\"4\"/>\n    </InitialUnknowns>",
-    ));
-    assert!(e.contains("<InitialUnknowns> must not list g.a"), "{e}");
+        &["<InitialUnknowns> must not list g.a"],
+    );
 }
 
 #[test]
 fn missing_start_is_refused() {
-    let e = refusal(&RAW.replace("<Integer start=\"2\" min=\"1\" max=\"3\"/>", "<Integer/>"));
-    assert!(e.contains("`g.k` needs a start value"), "{e}");
+    refused_edit(
+        "<Integer start=\"2\" min=\"1\" max=\"3\"/>",
+        "<Integer/>",
+        &["`g.k` needs a start value"],
+    );
 }
 
 #[test]
 fn start_on_calculated_output_is_refused() {
-    let e = refusal(&RAW.replace("<Real unit=\"m\"/>", "<Real unit=\"m\" start=\"1\"/>"));
-    assert!(e.contains("`y` must not have a start value"), "{e}");
+    refused_edit(
+        "<Real unit=\"m\"/>",
+        "<Real unit=\"m\" start=\"1\"/>",
+        &["`y` must not have a start value"],
+    );
 }
 
 #[test]
 fn unknown_type_and_unit_are_refused() {
-    let e = refusal(&RAW.replace("declaredType=\"Pressure\"", "declaredType=\"Presure\""));
-    assert!(
-        e.contains("declaredType `Presure` is not in <TypeDefinitions>"),
-        "{e}"
+    refused_edit(
+        "declaredType=\"Pressure\"",
+        "declaredType=\"Presure\"",
+        &["declaredType `Presure` is not in <TypeDefinitions>"],
     );
-    let e = refusal(&RAW.replace("<Real unit=\"m\"/>", "<Real unit=\"furlong\"/>"));
-    assert!(e.contains("unit `furlong` is not declared"), "{e}");
+    refused_edit(
+        "<Real unit=\"m\"/>",
+        "<Real unit=\"furlong\"/>",
+        &["unit `furlong` is not declared"],
+    );
 }
 
 #[test]
 fn illegal_causality_variability_is_refused() {
-    let e = refusal(&RAW.replace(
+    refused_edit(
         "causality=\"parameter\" variability=\"tunable\"",
         "causality=\"parameter\" variability=\"continuous\"",
-    ));
-    assert!(
-        e.contains("causality=\"parameter\" with variability=\"continuous\""),
-        "{e}"
+        &["causality=\"parameter\" with variability=\"continuous\""],
     );
 }
 
 #[test]
 fn start_outside_range_is_refused() {
-    let e = refusal(&RAW.replace("start=\"2.5e-3\"", "start=\"2\""));
-    assert!(e.contains("start 2 is outside [0, 1]"), "{e}");
+    refused_edit(
+        "start=\"2.5e-3\"",
+        "start=\"2\"",
+        &["start 2 is outside [0, 1]"],
+    );
 }
 
 #[test]
