@@ -52,6 +52,20 @@ macro_rules! me_suite {
             corrupted_state_bytes_are_refused_or_restored_sanely(2000),
         );
     };
+    // `me_suite!("label" => ["name" = start, ...], ...)`: the suite with `subject()` defined
+    // as the crate's library (`SUBJECT`, `rig_fmu_tests!`) at these operating points.
+    ($($label:literal => [$($name:literal = $start:expr),* $(,)?]),+ $(,)?) => {
+        fn subject() -> me_checks::Subject<'static> {
+            let (fmu, md) = me_checks::load(&SUBJECT.library(), env!("CARGO_MANIFEST_DIR"));
+            let points = vec![$(me_checks::Point {
+                label: $label,
+                starts: vec![$(($name, me_checks::Start::from($start))),*],
+            }),+];
+            me_checks::Subject { fmu, md, points }
+        }
+
+        me_suite!();
+    };
     (@tests $($check:ident($($arg:expr)?)),* $(,)?) => {
         $(
             #[test]
@@ -84,6 +98,18 @@ pub enum Start {
     Integer(i32),
     /// Boolean.
     Boolean(bool),
+}
+
+impl From<f64> for Start {
+    fn from(x: f64) -> Self {
+        Start::Real(x)
+    }
+}
+
+impl From<bool> for Start {
+    fn from(b: bool) -> Self {
+        Start::Boolean(b)
+    }
 }
 
 /// An operating point: the start values an instance is initialized with, and the mode that

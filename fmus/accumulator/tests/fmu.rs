@@ -10,41 +10,15 @@ mod fmu_checks;
 mod me_checks;
 
 use accumulator::fmu::table;
-use me_checks::{Point, Start, Subject};
 
 // The stored volume has no direct feedthrough from the inflow (derivative 0 = finite
 // difference 0); a step with a ramped inflow repeats exactly from a restored FMU state.
 rig_fmu_tests!(table, "q_in" = 1e-4, "vol_stored", 1e-3);
 
 // Model Exchange through the C API (`fmus/common/me_checks.rs`) at these operating points.
-fn subject() -> Subject<'static> {
-    let (fmu, md) = me_checks::load(&SUBJECT.library(), env!("CARGO_MANIFEST_DIR"));
-    Subject {
-        fmu,
-        md,
-        points: vec![
-            Point {
-                label: "gas compressed, flows in and out",
-                starts: vec![
-                    ("init.p", Start::Real(5e6)),
-                    ("q_in", Start::Real(2e-4)),
-                    ("q_out1", Start::Real(1e-4)),
-                    ("q_out2", Start::Real(0.5e-4)),
-                    ("dq_dp", Start::Real(1e-11)),
-                ],
-            },
-            Point {
-                label: "below the precharge pressure",
-                starts: vec![
-                    ("init.p", Start::Real(0.5e6)),
-                    ("q_in", Start::Real(1e-4)),
-                    ("q_out1", Start::Real(0.2e-4)),
-                    ("q_out2", Start::Real(0.1e-4)),
-                    ("dq_dp", Start::Real(1e-11)),
-                ],
-            },
-        ],
-    }
-}
-
-me_suite!();
+me_suite!(
+    "gas compressed, flows in and out" =>
+        ["init.p" = 5e6, "q_in" = 2e-4, "q_out1" = 1e-4, "q_out2" = 0.5e-4, "dq_dp" = 1e-11],
+    "below the precharge pressure" =>
+        ["init.p" = 0.5e6, "q_in" = 1e-4, "q_out1" = 0.2e-4, "q_out2" = 0.1e-4, "dq_dp" = 1e-11],
+);

@@ -9,7 +9,6 @@ mod fmu_checks;
 #[path = "../../common/me_checks.rs"]
 mod me_checks;
 
-use me_checks::{Point, Start, Subject};
 use needle_valve::fmu::table;
 
 // dq/dp_u is the orifice conductance q / (2 dp); a step with an inlet-pressure ramp repeats
@@ -17,30 +16,7 @@ use needle_valve::fmu::table;
 rig_fmu_tests!(table, "p_u" = 2e6, "q", 1e-3);
 
 // Model Exchange through the C API (`fmus/common/me_checks.rs`) at these operating points.
-fn subject() -> Subject<'static> {
-    let (fmu, md) = me_checks::load(&SUBJECT.library(), env!("CARGO_MANIFEST_DIR"));
-    Subject {
-        fmu,
-        md,
-        points: vec![
-            Point {
-                label: "turbulent forward flow, half open",
-                starts: vec![
-                    ("p_u", Start::Real(2.1e6)),
-                    ("p_d", Start::Real(1.1e6)),
-                    ("opening", Start::Real(0.5)),
-                ],
-            },
-            Point {
-                label: "laminar reverse flow",
-                starts: vec![
-                    ("p_u", Start::Real(1.0e6)),
-                    ("p_d", Start::Real(1.0005e6)),
-                    ("opening", Start::Real(0.3)),
-                ],
-            },
-        ],
-    }
-}
-
-me_suite!();
+me_suite!(
+    "turbulent forward flow, half open" => ["p_u" = 2.1e6, "p_d" = 1.1e6, "opening" = 0.5],
+    "laminar reverse flow" => ["p_u" = 1.0e6, "p_d" = 1.0005e6, "opening" = 0.3],
+);

@@ -9,7 +9,6 @@ mod fmu_checks;
 #[path = "../../common/me_checks.rs"]
 mod me_checks;
 
-use me_checks::{Point, Start, Subject};
 use piston_pump::fmu::table;
 
 // dq/dp is minus the leakage coefficient; the delivered flow after a step with a pressure
@@ -17,30 +16,8 @@ use piston_pump::fmu::table;
 rig_fmu_tests!(table, "p" = 1.4e7, "q", 1e-3);
 
 // Model Exchange through the C API (`fmus/common/me_checks.rs`) at these operating points.
-fn subject() -> Subject<'static> {
-    let (fmu, md) = me_checks::load(&SUBJECT.library(), env!("CARGO_MANIFEST_DIR"));
-    Subject {
-        fmu,
-        md,
-        points: vec![
-            Point {
-                label: "delivering below the relief setting",
-                starts: vec![("p", Start::Real(14e6))],
-            },
-            Point {
-                label: "relief valve open",
-                starts: vec![("p", Start::Real(22.5e6))],
-            },
-            Point {
-                label: "no relief valve, at a shaft angle",
-                starts: vec![
-                    ("p", Start::Real(22.5e6)),
-                    ("relief.on", Start::Boolean(false)),
-                    ("init.theta", Start::Real(0.7)),
-                ],
-            },
-        ],
-    }
-}
-
-me_suite!();
+me_suite!(
+    "delivering below the relief setting" => ["p" = 14e6],
+    "relief valve open" => ["p" = 22.5e6],
+    "no relief valve, at a shaft angle" => ["p" = 22.5e6, "relief.on" = false, "init.theta" = 0.7],
+);
