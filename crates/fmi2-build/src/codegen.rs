@@ -188,15 +188,16 @@ fn variables_access(md: &ModelDescription, cfg: &Config, named: &[Named]) -> Str
             o,
             "    pub fn get_{suffix}(&self, vr: u32) -> Option<{rty}> {{"
         );
-        if of_type.is_empty() {
-            o.push_str("        let _ = vr;\n        None\n    }\n");
-        } else {
-            o.push_str("        match vr {\n");
-            for (k, f) in &of_type {
-                let _ = writeln!(o, "            self::vr::{k} => Some(self.{f}),");
-            }
-            o.push_str("            _ => None,\n        }\n    }\n");
-        }
+        let some_field = |f: &str| format!("Some(self.{f})");
+        vr_match(
+            &mut o,
+            &of_type,
+            some_field,
+            "None",
+            "",
+            "        let _ = vr;\n        None\n",
+        );
+        o.push_str("    }\n");
         let _ = writeln!(
             o,
             "\n    /// Sets the {label} variable with value reference `vr`; `false` (nothing changed) if there is no such {label}.\n\
@@ -206,18 +207,43 @@ fn variables_access(md: &ModelDescription, cfg: &Config, named: &[Named]) -> Str
             o,
             "    pub fn set_{suffix}(&mut self, vr: u32, value: {rty}) -> bool {{"
         );
-        if of_type.is_empty() {
-            o.push_str("        let _ = (vr, value);\n        false\n    }\n");
-        } else {
-            o.push_str("        match vr {\n");
-            for (k, f) in &of_type {
-                let _ = writeln!(o, "            self::vr::{k} => self.{f} = value,");
-            }
-            o.push_str("            _ => return false,\n        }\n        true\n    }\n");
-        }
+        let assign = |f: &str| format!("self.{f} = value");
+        let unused = "        let _ = (vr, value);\n        false\n";
+        vr_match(
+            &mut o,
+            &of_type,
+            assign,
+            "return false",
+            "        true\n",
+            unused,
+        );
+        o.push_str("    }\n");
     }
     o.push_str("}\n");
     o
+}
+
+/// The body of a generated accessor: `match vr` with the arm `self::vr::<constant> =>
+/// <value(field)>,` for each `(constant, field)` of `fields` and `_ => <otherwise>,`, then
+/// `after`; `unused` instead where there are no fields.
+fn vr_match(
+    o: &mut String,
+    fields: &[(&String, &String)],
+    value: impl Fn(&str) -> String,
+    otherwise: &str,
+    after: &str,
+    unused: &str,
+) {
+    if fields.is_empty() {
+        o.push_str(unused);
+        return;
+    }
+    o.push_str("        match vr {\n");
+    for (k, f) in fields {
+        let _ = writeln!(o, "            self::vr::{k} => {},", value(f));
+    }
+    let _ = writeln!(o, "            _ => {otherwise},\n        }}");
+    o.push_str(after);
 }
 
 fn fmi_table(md: &ModelDescription, cfg: &Config) -> Result<String, String> {
