@@ -59,6 +59,19 @@ impl<'a, 'input> Parser<'a, 'input> {
             .ok_or_else(|| self.err(node, format!("attribute `{attr}` is missing")))
     }
 
+    /// The required attribute `attr` as an unsigned integer; `what` names it in the message.
+    fn required_unsigned<T: std::str::FromStr>(
+        &self,
+        node: Node,
+        attr: &str,
+        what: &str,
+    ) -> Result<T, String> {
+        let text = self.required(node, attr)?;
+        text.trim()
+            .parse::<T>()
+            .map_err(|_| self.err(node, format!("{what} `{text}` is not an unsigned integer")))
+    }
+
     fn opt_f64(&self, node: Node, attr: &str) -> Result<Option<f64>, String> {
         match node.attribute(attr) {
             None => Ok(None),
@@ -266,13 +279,8 @@ impl<'a, 'input> Parser<'a, 'input> {
 
     fn variable(&self, n: Node, types: &[SimpleType]) -> Result<Variable, String> {
         let name = self.required(n, "name")?;
-        let vr_text = self.required(n, "valueReference")?;
-        let vr = vr_text.trim().parse::<u32>().map_err(|_| {
-            self.err(
-                n,
-                format!("`{name}`: valueReference `{vr_text}` is not an unsigned integer"),
-            )
-        })?;
+        let vr =
+            self.required_unsigned(n, "valueReference", &format!("`{name}`: valueReference"))?;
         let causality = match n.attribute("causality") {
             None => Causality::Local,
             Some(s) => Causality::from_xml_name(s)
@@ -338,13 +346,7 @@ impl<'a, 'input> Parser<'a, 'input> {
     }
 
     fn unknown(&self, u: Node) -> Result<Unknown, String> {
-        let index_text = self.required(u, "index")?;
-        let index = index_text.trim().parse::<usize>().map_err(|_| {
-            self.err(
-                u,
-                format!("index `{index_text}` is not an unsigned integer"),
-            )
-        })?;
+        let index = self.required_unsigned(u, "index", "index")?;
         let dependencies = match u.attribute("dependencies") {
             None => None,
             Some(s) => Some(
