@@ -268,6 +268,11 @@ fn check_range(v: &VarInfo, value: f64, shown: &str) -> Result<(), String> {
 mod tests {
     use super::*;
 
+    /// A Real variable with value reference 0.
+    fn real(name: &'static str, causality: Causality, variability: Variability) -> VarInfo {
+        VarInfo::new(name, 0, VarType::Real, causality, variability)
+    }
+
     static UNSORTED: [VarInfo; 4] = [
         VarInfo::new(
             "b",
@@ -321,34 +326,10 @@ mod tests {
     #[test]
     fn set_rules() {
         use MachineState::*;
-        let fixed = VarInfo::new(
-            "p",
-            0,
-            VarType::Real,
-            Causality::Parameter,
-            Variability::Fixed,
-        );
-        let tunable = VarInfo::new(
-            "k",
-            0,
-            VarType::Real,
-            Causality::Parameter,
-            Variability::Tunable,
-        );
-        let input = VarInfo::new(
-            "u",
-            0,
-            VarType::Real,
-            Causality::Input,
-            Variability::Continuous,
-        );
-        let output = VarInfo::new(
-            "y",
-            0,
-            VarType::Real,
-            Causality::Output,
-            Variability::Continuous,
-        );
+        let fixed = real("p", Causality::Parameter, Variability::Fixed);
+        let tunable = real("k", Causality::Parameter, Variability::Tunable);
+        let input = real("u", Causality::Input, Variability::Continuous);
+        let output = real("y", Causality::Output, Variability::Continuous);
         let cs = FmuType::CoSimulation;
         let me = FmuType::ModelExchange;
         assert!(may_set(&fixed, Instantiated, cs).is_ok());
@@ -384,13 +365,7 @@ mod tests {
 
     #[test]
     fn value_checks() {
-        let mut v = VarInfo::new(
-            "x",
-            0,
-            VarType::Real,
-            Causality::Input,
-            Variability::Continuous,
-        );
+        let mut v = real("x", Causality::Input, Variability::Continuous);
         v.min = 0.0;
         v.max = 2.0;
         assert!(check_real(&v, 1.0).is_ok());
@@ -407,13 +382,7 @@ mod tests {
 
     #[test]
     fn values_a_few_ulps_outside_a_bound_are_the_bound() {
-        let mut v = VarInfo::new(
-            "p_u",
-            0,
-            VarType::Real,
-            Causality::Input,
-            Variability::Continuous,
-        );
+        let mut v = real("p_u", Causality::Input, Variability::Continuous);
         v.min = -4e7;
         v.max = 4e7;
         // What fmpy sent for a constant 40 MPa input table: one ulp above the maximum.
@@ -441,13 +410,7 @@ mod tests {
 
     #[test]
     fn table_validation() {
-        let mut v = VarInfo::new(
-            "x",
-            0,
-            VarType::Real,
-            Causality::Input,
-            Variability::Continuous,
-        );
+        let mut v = real("x", Causality::Input, Variability::Continuous);
         assert!(validate_table(&[v]).is_ok());
         v.nominal = 0.0;
         assert!(validate_table(&[v]).unwrap_err().contains("nominal"));
