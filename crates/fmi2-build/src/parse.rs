@@ -103,6 +103,18 @@ impl<'a, 'input> Parser<'a, 'input> {
             .find(|c| c.is_element() && c.tag_name().name() == name)
     }
 
+    /// `parse` of each `<item>` of the element `list`; none where the element is absent.
+    fn each<'b, T>(
+        &self,
+        list: Option<Node<'b, 'input>>,
+        item: &'b str,
+        parse: impl Fn(Node<'b, 'input>) -> Result<T, String>,
+    ) -> Result<Vec<T>, String> {
+        list.map_or(Ok(Vec::new()), |l| {
+            self.children(l, item).into_iter().map(parse).collect()
+        })
+    }
+
     fn model_description(&self, root: Node) -> Result<ModelDescription, String> {
         if root.tag_name().name() != "fmiModelDescription" {
             return Err(self.err(root, "the root element must be <fmiModelDescription>"));
@@ -122,31 +134,17 @@ impl<'a, 'input> Parser<'a, 'input> {
         };
         let structure = self.child(root, "ModelStructure");
         let unknowns = |name: &str| -> Result<Vec<Unknown>, String> {
-            match structure.and_then(|s| self.child(s, name)) {
-                None => Ok(Vec::new()),
-                Some(list) => self
-                    .children(list, "Unknown")
-                    .into_iter()
-                    .map(|u| self.unknown(u))
-                    .collect(),
-            }
+            let list = structure.and_then(|s| self.child(s, name));
+            self.each(list, "Unknown", |u| self.unknown(u))
         };
-        let types = match self.child(root, "TypeDefinitions") {
-            None => Vec::new(),
-            Some(t) => self
-                .children(t, "SimpleType")
-                .into_iter()
-                .map(|n| self.simple_type(n))
-                .collect::<Result<_, _>>()?,
+        let type_definitions = self.child(root, "TypeDefinitions");
+        let types = self.each(type_definitions, "SimpleType", |n| self.simple_type(n))?;
+        let Some(model_variables) = self.child(root, "ModelVariables") else {
+            return Err(self.err(root, "<ModelVariables> is missing"));
         };
-        let variables = match self.child(root, "ModelVariables") {
-            None => return Err(self.err(root, "<ModelVariables> is missing")),
-            Some(mv) => self
-                .children(mv, "ScalarVariable")
-                .into_iter()
-                .map(|n| self.variable(n, &types))
-                .collect::<Result<_, _>>()?,
-        };
+        let variables = self.each(Some(model_variables), "ScalarVariable", |n| {
+            self.variable(n, &types)
+        })?;
         Ok(ModelDescription {
             fmi_version: self.required(root, "fmiVersion")?,
             model_name: self.required(root, "modelName")?,
@@ -172,28 +170,16 @@ impl<'a, 'input> Parser<'a, 'input> {
             },
             model_exchange: interface("ModelExchange")?,
             co_simulation: interface("CoSimulation")?,
-            units: match self.child(root, "UnitDefinitions") {
-                None => Vec::new(),
-                Some(u) => self
-                    .children(u, "Unit")
-                    .into_iter()
-                    .map(|n| self.unit(n))
-                    .collect::<Result<_, _>>()?,
-            },
+            units: self.each(self.child(root, "UnitDefinitions"), "Unit", |n| {
+                self.unit(n)
+            })?,
             types,
-            log_categories: match self.child(root, "LogCategories") {
-                None => Vec::new(),
-                Some(l) => self
-                    .children(l, "Category")
-                    .into_iter()
-                    .map(|n| {
-                        Ok(LogCategory {
-                            name: self.required(n, "name")?,
-                            description: self.opt_string(n, "description"),
-                        })
-                    })
-                    .collect::<Result<_, String>>()?,
-            },
+            log_categories: self.each(self.child(root, "LogCategories"), "Category", |n| {
+                Ok(LogCategory {
+                    name: self.required(n, "name")?,
+                    description: self.opt_string(n, "description"),
+                })
+            })?,
             default_experiment: self
                 .child(root, "DefaultExperiment")
                 .map(|n| {
