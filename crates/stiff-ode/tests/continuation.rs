@@ -89,6 +89,18 @@ fn run(
     (worst, q, s)
 }
 
+/// The two quadratures of `a` agree with those of `b` within `rel` of their size.
+fn assert_quadratures_agree(a: &[f64; MAX_QUAD], b: &[f64; MAX_QUAD], rel: f64) {
+    for k in 0..2 {
+        assert!(
+            (a[k] - b[k]).abs() < rel * b[k].abs(),
+            "{k}: {} {}",
+            a[k],
+            b[k]
+        );
+    }
+}
+
 #[test]
 fn continuing_calls_interpolate_within_tolerance() {
     let st = Settings::default();
@@ -104,14 +116,7 @@ fn continuing_calls_interpolate_within_tolerance() {
     assert!(err_c < 5.0, "{err_c}");
     assert!(err_n < 5.0, "{err_n}");
     // quadratures agree within the tolerance of their size
-    for k in 0..2 {
-        assert!(
-            (q_c[k] - q_n[k]).abs() < 1e-5 * q_n[k].abs(),
-            "{k}: {} {}",
-            q_c[k],
-            q_n[k]
-        );
-    }
+    assert_quadratures_agree(&q_c, &q_n, 1e-5);
 }
 
 #[test]
@@ -119,14 +124,7 @@ fn quadratures_from_newton_match_evaluated_ones() {
     let st = Settings::default();
     let (_, q_f, s_f) = run(&mut keyed(true, true), st, 300, 1e-4);
     let (_, q_e, _) = run(&mut keyed(true, false), st, 300, 1e-4);
-    for k in 0..2 {
-        assert!(
-            (q_f[k] - q_e[k]).abs() < 1e-7 * q_e[k].abs(),
-            "{k}: {} {}",
-            q_f[k],
-            q_e[k]
-        );
-    }
+    assert_quadratures_agree(&q_f, &q_e, 1e-7);
     assert!(s_f.stats().steps > 0);
 }
 
