@@ -146,31 +146,27 @@ fn disc(d: f64) -> f64 {
     0.25 * PI * d * d
 }
 
+/// `check!(rule: group.field, ...)`: `rule("group.field", group.field)?` for each parameter, in
+/// order; the parameter's name (as in modelDescription.xml) is its path in [`Parameters`].
+macro_rules! check {
+    ($rule:ident: $($group:ident.$field:ident),+) => {
+        $($rule(concat!(stringify!($group), ".", stringify!($field)), $group.$field)?;)+
+    };
+}
+
 impl Geometry {
     /// Validates `p` and derives the constants. The first violated rule is reported.
     pub fn new(p: &Parameters) -> Result<Self, ParamError> {
-        let pc = &p.pc;
-        let dm = &p.damper;
-        let mt = &p.meter;
-        positive("pc.D1", pc.D1)?;
-        positive("pc.d1", pc.d1)?;
-        positive("pc.h01", pc.h01)?;
-        positive("pc.D2", pc.D2)?;
-        positive("pc.d2", pc.d2)?;
-        positive("pc.h02", pc.h02)?;
-        positive("pc.D0", pc.D0)?;
-        positive("pc.k", pc.k)?;
-        non_negative("pc.x0", pc.x0)?;
-        positive("pc.m", pc.m)?;
-        non_negative("pc.m_f", pc.m_f)?;
-        positive("pc.V_m", pc.V_m)?;
-        unit_interval("pc.c_d1", pc.c_d1)?;
-        unit_interval("pc.c_d2", pc.c_d2)?;
-        acute_angle("pc.theta_f", pc.theta_f)?;
-        non_negative("pc.l_1", pc.l_1)?;
-        non_negative("pc.l_2", pc.l_2)?;
-        non_negative("pc.F_c", pc.F_c)?;
-        positive("pc.x_max", pc.x_max)?;
+        let (pc, damper, meter) = (&p.pc, &p.damper, &p.meter);
+        check!(positive: pc.D1, pc.d1, pc.h01, pc.D2, pc.d2, pc.h02, pc.D0, pc.k);
+        check!(non_negative: pc.x0);
+        check!(positive: pc.m);
+        check!(non_negative: pc.m_f);
+        check!(positive: pc.V_m);
+        check!(unit_interval: pc.c_d1, pc.c_d2);
+        check!(acute_angle: pc.theta_f);
+        check!(non_negative: pc.l_1, pc.l_2, pc.F_c);
+        check!(positive: pc.x_max);
         less_than("pc.d1", pc.d1, "pc.D1", pc.D1)?;
         less_than("pc.d2", pc.d2, "pc.D2", pc.D2)?;
         less_than("pc.x_max", pc.x_max, "pc.h01", pc.h01)?;
@@ -185,39 +181,34 @@ impl Geometry {
                 ),
             ));
         }
-        positive("damper.d_t", dm.d_t)?;
-        positive("damper.l_t", dm.l_t)?;
-        positive("damper.delta_t", dm.delta_t)?;
-        positive("damper.d_p", dm.d_p)?;
-        positive("damper.l_p", dm.l_p)?;
-        positive("damper.delta_p", dm.delta_p)?;
-        positive("damper.V_p0", dm.V_p0)?;
-        less_than("damper.d_t", dm.d_t, "damper.d_p", dm.d_p)?;
-        positive("meter.d_c", mt.d_c)?;
-        acute_angle("meter.theta_c", mt.theta_c)?;
-        positive("meter.V_c0", mt.V_c0)?;
-        unit_interval("meter.c_dc", mt.c_dc)?;
+        check!(positive: damper.d_t, damper.l_t, damper.delta_t, damper.d_p, damper.l_p);
+        check!(positive: damper.delta_p, damper.V_p0);
+        less_than("damper.d_t", damper.d_t, "damper.d_p", damper.d_p)?;
+        check!(positive: meter.d_c);
+        check!(acute_angle: meter.theta_c);
+        check!(positive: meter.V_c0);
+        check!(unit_interval: meter.c_dc);
         let fl = Properties::new(&p.fluid)?;
         positive("solver.p_tr", p.solver.p_tr)?;
 
         // Eq. 8.
-        let a_c = disc(pc.D0) + disc(dm.d_t) - disc(pc.d2);
+        let a_c = disc(pc.D0) + disc(damper.d_t) - disc(pc.d2);
         let a_u = disc(pc.D0) - disc(pc.d1);
         let a_m = disc(pc.d2) - disc(pc.d1);
-        let a_p = disc(dm.d_p) - disc(dm.d_t);
-        let a_d = disc(dm.d_p);
+        let a_p = disc(damper.d_p) - disc(damper.d_t);
+        let a_d = disc(damper.d_p);
         if a_c <= 0.0 {
             return Err(ParamError::new(
                 "damper.d_t",
-                dm.d_t,
+                damper.d_t,
                 format!("gives a non-positive valve-chamber area A_c = {a_c} m2 (Eq. 8)"),
             ));
         }
         // The chamber volumes must stay positive over the whole travel.
         for (name, v0, a) in [
             ("pc.V_m", pc.V_m, a_m),
-            ("meter.V_c0", mt.V_c0, a_c),
-            ("damper.V_p0", dm.V_p0, a_p),
+            ("meter.V_c0", meter.V_c0, a_c),
+            ("damper.V_p0", damper.V_p0, a_p),
         ] {
             if v0 + a.min(0.0) * pc.x_max <= 0.0 {
                 return Err(ParamError::new(
@@ -234,11 +225,11 @@ impl Geometry {
         Ok(Self {
             k1: pc.c_d1 * pc.d1 * PI * sqrt_2_over_rho,
             k2: pc.c_d2 * pc.d2 * PI * sqrt_2_over_rho,
-            kc: mt.c_dc * PI * mt.theta_c.sin() * sqrt_2_over_rho,
-            d_c: mt.d_c,
-            half_sin_2theta_c: 0.5 * (2.0 * mt.theta_c).sin(),
-            g_t: PI * dm.d_t * dm.delta_t.powi(3) / (12.0 * fl.mu * dm.l_t),
-            g_p: PI * dm.d_p * dm.delta_p.powi(3) / (12.0 * fl.mu * dm.l_p),
+            kc: meter.c_dc * PI * meter.theta_c.sin() * sqrt_2_over_rho,
+            d_c: meter.d_c,
+            half_sin_2theta_c: 0.5 * (2.0 * meter.theta_c).sin(),
+            g_t: PI * damper.d_t * damper.delta_t.powi(3) / (12.0 * fl.mu * damper.l_t),
+            g_p: PI * damper.d_p * damper.delta_p.powi(3) / (12.0 * fl.mu * damper.l_p),
             h01: pc.h01,
             h02: pc.h02,
             delta1_sq: delta1 * delta1,
@@ -258,8 +249,8 @@ impl Geometry {
             f_c: pc.F_c,
             x_max: pc.x_max,
             v_m: pc.V_m,
-            v_c0: mt.V_c0,
-            v_p0: dm.V_p0,
+            v_c0: meter.V_c0,
+            v_p0: damper.V_p0,
             beta: fl.beta,
             p_vap: fl.p_vap,
             p_tr: p.solver.p_tr,
@@ -289,5 +280,32 @@ impl Geometry {
     /// Laminar conductance of the two damper clearances in series, m^3/(s Pa).
     pub fn g_series(&self) -> f64 {
         self.g_t * self.g_p / (self.g_t + self.g_p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::valve::description::VARIABLES;
+    use crate::model::variables::Variables;
+    use hybrid_model::{Causality, VarType};
+
+    /// A Real parameter set to NaN that `Geometry::new` refuses is named as in
+    /// modelDescription.xml.
+    #[test]
+    fn a_refused_parameter_is_named_by_its_variable() {
+        let mut refused = 0;
+        for v in VARIABLES {
+            if v.causality != Causality::Parameter || v.ty != VarType::Real {
+                continue;
+            }
+            let mut vars = Variables::start_values();
+            assert!(vars.set_real(v.vr, f64::NAN), "{}", v.name);
+            if let Err(e) = Geometry::new(&vars.params) {
+                assert_eq!(e.name, v.name);
+                refused += 1;
+            }
+        }
+        assert!(refused >= 30, "{refused} parameters refused");
     }
 }
