@@ -185,6 +185,99 @@ unsafe fn run_rule<M: Fmi2Model>(
     unsafe { with_instance::<M>(rule.name, c, |inst| flatten(inst.run(rule, body))) }
 }
 
+/// The getters of values: `op` with the `nvr` value references `vr` and the importer's `nvr`
+/// elements of `value` to fill, under `rule` ([`run_rule`]).
+///
+/// # Safety
+///
+/// As for [`with_instance`]; `vr` and `value` NULL or `nvr` elements.
+unsafe fn get_values<M: Fmi2Model, T>(
+    c: sys::fmi2Component,
+    rule: m::FnRule,
+    vr: *const sys::fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    op: impl FnOnce(&mut Instance<M>, &[u32], &mut [T]) -> Op<Status>,
+) -> sys::fmi2Status {
+    // SAFETY: forwarded; the arrays are used as the contract allows.
+    unsafe {
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let out = out_slice(s, rule.name, "value[]", value, nvr)?;
+            op(s, vrs, out)
+        })
+    }
+}
+
+/// The setters of values: `op` with the `nvr` value references `vr` and the importer's `nvr`
+/// elements of `value`, under `rule` ([`run_rule`]).
+///
+/// # Safety
+///
+/// As for [`get_values`].
+unsafe fn set_values<M: Fmi2Model, T>(
+    c: sys::fmi2Component,
+    rule: m::FnRule,
+    vr: *const sys::fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    op: impl FnOnce(&mut Instance<M>, &[u32], &[T]) -> Op<Status>,
+) -> sys::fmi2Status {
+    // SAFETY: forwarded; the arrays are used as the contract allows.
+    unsafe {
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let values = in_slice(s, rule.name, "value[]", value, nvr)?;
+            op(s, vrs, values)
+        })
+    }
+}
+
+/// The status getters: `*value = get(instance, kind)` under `rule` ([`run_rule`]).
+///
+/// # Safety
+///
+/// As for [`with_instance`]; `value` NULL or valid for writing.
+unsafe fn status_value<M: Fmi2Model, T>(
+    c: sys::fmi2Component,
+    rule: m::FnRule,
+    value: *mut T,
+    kind: sys::fmi2StatusKind,
+    get: impl FnOnce(&mut Instance<M>, sys::fmi2StatusKind) -> Op<T>,
+) -> sys::fmi2Status {
+    // SAFETY: forwarded; `value` is used as the contract allows.
+    unsafe {
+        run_rule::<M>(c, rule, |s| {
+            let out = out_value(s, rule.name, "value", value)?;
+            *out = get(s, kind)?;
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// The Model Exchange arrays the model fills: `op` with the importer's `n` elements of
+/// `array` (named `what` in messages), under `rule` ([`run_rule`]).
+///
+/// # Safety
+///
+/// As for [`with_instance`]; `array` NULL or `n` writable elements.
+unsafe fn model_array<M: Fmi2Model>(
+    c: sys::fmi2Component,
+    rule: m::FnRule,
+    what: &str,
+    array: *mut sys::fmi2Real,
+    n: usize,
+    op: impl FnOnce(&mut Instance<M>, &mut [f64]) -> Op<Status>,
+) -> sys::fmi2Status {
+    // SAFETY: forwarded; the array is used as the contract allows.
+    unsafe {
+        run_rule::<M>(c, rule, |s| {
+            let out = out_slice(s, rule.name, what, array, n)?;
+            op(s, out)
+        })
+    }
+}
+
 /// A slice from an input array of the importer; an error naming `what` if it is NULL (or
 /// misaligned) with `n > 0`.
 ///
@@ -535,15 +628,8 @@ pub unsafe fn get_real<M: Fmi2Model>(
     nvr: usize,
     value: *mut sys::fmi2Real,
 ) -> sys::fmi2Status {
-    let rule = m::GET_REAL;
     // SAFETY: forwarded; the arrays are used as the contract allows.
-    unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-            let out = out_slice(s, rule.name, "value[]", value, nvr)?;
-            s.op_get_real(vrs, out)
-        })
-    }
+    unsafe { get_values::<M, _>(c, m::GET_REAL, vr, nvr, value, Instance::op_get_real) }
 }
 
 /// `fmi2GetInteger`.
@@ -557,15 +643,8 @@ pub unsafe fn get_integer<M: Fmi2Model>(
     nvr: usize,
     value: *mut sys::fmi2Integer,
 ) -> sys::fmi2Status {
-    let rule = m::GET_INTEGER;
     // SAFETY: forwarded; the arrays are used as the contract allows.
-    unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-            let out = out_slice(s, rule.name, "value[]", value, nvr)?;
-            s.op_get_integer(vrs, out)
-        })
-    }
+    unsafe { get_values::<M, _>(c, m::GET_INTEGER, vr, nvr, value, Instance::op_get_integer) }
 }
 
 /// `fmi2GetBoolean` (writes `fmi2True` / `fmi2False`).
@@ -579,16 +658,13 @@ pub unsafe fn get_boolean<M: Fmi2Model>(
     nvr: usize,
     value: *mut sys::fmi2Boolean,
 ) -> sys::fmi2Status {
-    let rule = m::GET_BOOLEAN;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-            let out = out_slice(s, rule.name, "value[]", value, nvr)?;
-            let mut bools = vec![false; nvr];
+        get_values::<M, _>(c, m::GET_BOOLEAN, vr, nvr, value, |s, vrs, out| {
+            let mut bools = vec![false; vrs.len()];
             let status = s.op_get_boolean(vrs, &mut bools)?;
             for (o, b) in out.iter_mut().zip(bools) {
-                *o = if b { sys::fmi2True } else { sys::fmi2False } as sys::fmi2Boolean;
+                *o = boolean(b);
             }
             Ok(status)
         })
@@ -633,15 +709,8 @@ pub unsafe fn set_real<M: Fmi2Model>(
     nvr: usize,
     value: *const sys::fmi2Real,
 ) -> sys::fmi2Status {
-    let rule = m::SET_REAL;
     // SAFETY: forwarded; the arrays are used as the contract allows.
-    unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-            let values = in_slice(s, rule.name, "value[]", value, nvr)?;
-            s.op_set_real(vrs, values)
-        })
-    }
+    unsafe { set_values::<M, _>(c, m::SET_REAL, vr, nvr, value, Instance::op_set_real) }
 }
 
 /// `fmi2SetInteger`.
@@ -655,15 +724,8 @@ pub unsafe fn set_integer<M: Fmi2Model>(
     nvr: usize,
     value: *const sys::fmi2Integer,
 ) -> sys::fmi2Status {
-    let rule = m::SET_INTEGER;
     // SAFETY: forwarded; the arrays are used as the contract allows.
-    unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-            let values = in_slice(s, rule.name, "value[]", value, nvr)?;
-            s.op_set_integer(vrs, values)
-        })
-    }
+    unsafe { set_values::<M, _>(c, m::SET_INTEGER, vr, nvr, value, Instance::op_set_integer) }
 }
 
 /// `fmi2SetBoolean` (any non-zero value is true).
@@ -677,12 +739,9 @@ pub unsafe fn set_boolean<M: Fmi2Model>(
     nvr: usize,
     value: *const sys::fmi2Boolean,
 ) -> sys::fmi2Status {
-    let rule = m::SET_BOOLEAN;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-            let values = in_slice(s, rule.name, "value[]", value, nvr)?;
+        set_values::<M, _>(c, m::SET_BOOLEAN, vr, nvr, value, |s, vrs, values| {
             let bools: Vec<bool> = values.iter().map(|&b| b != 0).collect();
             s.op_set_boolean(vrs, &bools)
         })
@@ -1038,13 +1097,10 @@ pub unsafe fn get_status<M: Fmi2Model>(
     kind: sys::fmi2StatusKind,
     value: *mut sys::fmi2Status,
 ) -> sys::fmi2Status {
-    let rule = m::GET_STATUS;
     // SAFETY: forwarded; `value` is used as the contract allows.
     unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let out = out_value(s, rule.name, "value", value)?;
-            *out = s.op_get_status(kind)?.to_raw();
-            Ok(Status::Ok)
+        status_value::<M, _>(c, m::GET_STATUS, value, kind, |s, kind| {
+            Ok(s.op_get_status(kind)?.to_raw())
         })
     }
 }
@@ -1059,14 +1115,15 @@ pub unsafe fn get_real_status<M: Fmi2Model>(
     kind: sys::fmi2StatusKind,
     value: *mut sys::fmi2Real,
 ) -> sys::fmi2Status {
-    let rule = m::GET_REAL_STATUS;
     // SAFETY: forwarded; `value` is used as the contract allows.
     unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let out = out_value(s, rule.name, "value", value)?;
-            *out = s.op_get_real_status(kind)?;
-            Ok(Status::Ok)
-        })
+        status_value::<M, _>(
+            c,
+            m::GET_REAL_STATUS,
+            value,
+            kind,
+            Instance::op_get_real_status,
+        )
     }
 }
 
@@ -1080,14 +1137,15 @@ pub unsafe fn get_integer_status<M: Fmi2Model>(
     kind: sys::fmi2StatusKind,
     value: *mut sys::fmi2Integer,
 ) -> sys::fmi2Status {
-    let rule = m::GET_INTEGER_STATUS;
     // SAFETY: forwarded; `value` is used as the contract allows.
     unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let out = out_value(s, rule.name, "value", value)?;
-            *out = s.op_get_integer_status(kind)?;
-            Ok(Status::Ok)
-        })
+        status_value::<M, _>(
+            c,
+            m::GET_INTEGER_STATUS,
+            value,
+            kind,
+            Instance::op_get_integer_status,
+        )
     }
 }
 
@@ -1101,14 +1159,10 @@ pub unsafe fn get_boolean_status<M: Fmi2Model>(
     kind: sys::fmi2StatusKind,
     value: *mut sys::fmi2Boolean,
 ) -> sys::fmi2Status {
-    let rule = m::GET_BOOLEAN_STATUS;
     // SAFETY: forwarded; `value` is used as the contract allows.
     unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let out = out_value(s, rule.name, "value", value)?;
-            let b = s.op_get_boolean_status(kind)?;
-            *out = if b { sys::fmi2True } else { sys::fmi2False } as sys::fmi2Boolean;
-            Ok(Status::Ok)
+        status_value::<M, _>(c, m::GET_BOOLEAN_STATUS, value, kind, |s, kind| {
+            Ok(boolean(s.op_get_boolean_status(kind)?))
         })
     }
 }
@@ -1267,13 +1321,16 @@ pub unsafe fn get_derivatives<M: Fmi2Model>(
     derivatives: *mut sys::fmi2Real,
     nx: usize,
 ) -> sys::fmi2Status {
-    let rule = m::GET_DERIVATIVES;
     // SAFETY: forwarded; the array is used as the contract allows.
     unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let out = out_slice(s, rule.name, "derivatives[]", derivatives, nx)?;
-            s.op_get_derivatives(out)
-        })
+        model_array::<M>(
+            c,
+            m::GET_DERIVATIVES,
+            "derivatives[]",
+            derivatives,
+            nx,
+            Instance::op_get_derivatives,
+        )
     }
 }
 
@@ -1288,13 +1345,16 @@ pub unsafe fn get_event_indicators<M: Fmi2Model>(
     event_indicators: *mut sys::fmi2Real,
     ni: usize,
 ) -> sys::fmi2Status {
-    let rule = m::GET_EVENT_INDICATORS;
     // SAFETY: forwarded; the array is used as the contract allows.
     unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let out = out_slice(s, rule.name, "eventIndicators[]", event_indicators, ni)?;
-            s.op_get_event_indicators(out)
-        })
+        model_array::<M>(
+            c,
+            m::GET_EVENT_INDICATORS,
+            "eventIndicators[]",
+            event_indicators,
+            ni,
+            Instance::op_get_event_indicators,
+        )
     }
 }
 
@@ -1309,13 +1369,16 @@ pub unsafe fn get_continuous_states<M: Fmi2Model>(
     x: *mut sys::fmi2Real,
     nx: usize,
 ) -> sys::fmi2Status {
-    let rule = m::GET_CONTINUOUS_STATES;
     // SAFETY: forwarded; the array is used as the contract allows.
     unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let out = out_slice(s, rule.name, "x[]", x, nx)?;
-            s.op_get_continuous_states(out)
-        })
+        model_array::<M>(
+            c,
+            m::GET_CONTINUOUS_STATES,
+            "x[]",
+            x,
+            nx,
+            Instance::op_get_continuous_states,
+        )
     }
 }
 
@@ -1330,12 +1393,15 @@ pub unsafe fn get_nominals_of_continuous_states<M: Fmi2Model>(
     x_nominal: *mut sys::fmi2Real,
     nx: usize,
 ) -> sys::fmi2Status {
-    let rule = m::GET_NOMINALS_OF_CONTINUOUS_STATES;
     // SAFETY: forwarded; the array is used as the contract allows.
     unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let out = out_slice(s, rule.name, "x_nominal[]", x_nominal, nx)?;
-            s.op_get_nominals(out)
-        })
+        model_array::<M>(
+            c,
+            m::GET_NOMINALS_OF_CONTINUOUS_STATES,
+            "x_nominal[]",
+            x_nominal,
+            nx,
+            Instance::op_get_nominals,
+        )
     }
 }
