@@ -209,30 +209,6 @@ unsafe fn get_values<M: Fmi2Model, T>(
     }
 }
 
-/// The setters of values: `op` with the `nvr` value references `vr` and the importer's `nvr`
-/// elements of `value`, under `rule` ([`run_rule`]).
-///
-/// # Safety
-///
-/// As for [`get_values`].
-unsafe fn set_values<M: Fmi2Model, T>(
-    c: sys::fmi2Component,
-    rule: m::FnRule,
-    vr: *const sys::fmi2ValueReference,
-    nvr: usize,
-    value: *const T,
-    op: impl FnOnce(&mut Instance<M>, &[u32], &[T]) -> Op<Status>,
-) -> sys::fmi2Status {
-    // SAFETY: forwarded; the arrays are used as the contract allows.
-    unsafe {
-        run_rule::<M>(c, rule, |s| {
-            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
-            let values = in_slice(s, rule.name, "value[]", value, nvr)?;
-            op(s, vrs, values)
-        })
-    }
-}
-
 /// The status getters: `*value = get(instance, kind)` under `rule` ([`run_rule`]).
 ///
 /// # Safety
@@ -709,8 +685,15 @@ pub unsafe fn set_real<M: Fmi2Model>(
     nvr: usize,
     value: *const sys::fmi2Real,
 ) -> sys::fmi2Status {
+    let rule = m::SET_REAL;
     // SAFETY: forwarded; the arrays are used as the contract allows.
-    unsafe { set_values::<M, _>(c, m::SET_REAL, vr, nvr, value, Instance::op_set_real) }
+    unsafe {
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let values = in_slice(s, rule.name, "value[]", value, nvr)?;
+            s.op_set_real(vrs, values)
+        })
+    }
 }
 
 /// `fmi2SetInteger`.
@@ -724,8 +707,15 @@ pub unsafe fn set_integer<M: Fmi2Model>(
     nvr: usize,
     value: *const sys::fmi2Integer,
 ) -> sys::fmi2Status {
+    let rule = m::SET_INTEGER;
     // SAFETY: forwarded; the arrays are used as the contract allows.
-    unsafe { set_values::<M, _>(c, m::SET_INTEGER, vr, nvr, value, Instance::op_set_integer) }
+    unsafe {
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let values = in_slice(s, rule.name, "value[]", value, nvr)?;
+            s.op_set_integer(vrs, values)
+        })
+    }
 }
 
 /// `fmi2SetBoolean` (any non-zero value is true).
@@ -739,9 +729,12 @@ pub unsafe fn set_boolean<M: Fmi2Model>(
     nvr: usize,
     value: *const sys::fmi2Boolean,
 ) -> sys::fmi2Status {
+    let rule = m::SET_BOOLEAN;
     // SAFETY: forwarded; the arrays are used as the contract allows.
     unsafe {
-        set_values::<M, _>(c, m::SET_BOOLEAN, vr, nvr, value, |s, vrs, values| {
+        run_rule::<M>(c, rule, |s| {
+            let vrs = in_slice(s, rule.name, "vr[]", vr, nvr)?;
+            let values = in_slice(s, rule.name, "value[]", value, nvr)?;
             let bools: Vec<bool> = values.iter().map(|&b| b != 0).collect();
             s.op_set_boolean(vrs, &bools)
         })
