@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 use stiff_ode::{
-    EventAction, Integrator, MAX_EVENTS, MAX_KEY, MAX_QUAD, OdeSystem, Radau5, Rk4, Settings,
+    Call, EventAction, Integrator, MAX_EVENTS, MAX_KEY, MAX_QUAD, OdeSystem, Radau5, Rk4, Settings,
     SolverError, Stats,
 };
 
@@ -141,15 +141,12 @@ impl<const N: usize> Solver<N> {
     fn integrate<S: OdeSystem<N>>(
         &mut self,
         sys: &mut S,
-        t0: f64,
-        y: &mut [f64; N],
-        quad: &mut [f64; MAX_QUAD],
-        t_end: f64,
+        call: Call<'_, N>,
     ) -> Result<(), SolverError> {
         match self {
-            Solver::Radau(r) => r.integrate(sys, t0, y, quad, t_end).map(|_| ()),
-            Solver::Rk4(r) => r.integrate(sys, t0, y, quad, t_end).map(|_| ()),
-            Solver::Quadrature => gauss_quadrature(sys, t0, y, quad, t_end),
+            Solver::Radau(r) => r.integrate_call(sys, call).map(|_| ()),
+            Solver::Rk4(r) => r.integrate_call(sys, call).map(|_| ()),
+            Solver::Quadrature => gauss_quadrature(sys, call),
         }
     }
 
@@ -221,11 +218,9 @@ const GAUSS_5: [(f64, f64); 5] = [
 /// are polynomials of degree 9 in time, far below the models' accuracy for ramped inputs.
 fn gauss_quadrature<S: OdeSystem<N>, const N: usize>(
     sys: &mut S,
-    t0: f64,
-    y: &mut [f64; N],
-    quad: &mut [f64; MAX_QUAD],
-    t_end: f64,
+    call: Call<'_, N>,
 ) -> Result<(), SolverError> {
+    let Call { t0, t_end, y, quad } = call;
     let nq = sys.n_quadratures();
     let h = t_end - t0;
     let mut sum = [0.0; MAX_QUAD];
@@ -573,9 +568,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
     /// The current continuous inputs, read from the model.
     pub fn inputs(&self) -> [f64; MAX_INPUTS] {
         let mut u = [0.0; MAX_INPUTS];
-        for (i, &vr) in M::INPUTS.iter().enumerate() {
-            u[i] = self.model.get_real(vr).unwrap_or(f64::NAN);
-        }
+        self.model.inputs(&mut u[..Self::N_U]);
         u
     }
 
@@ -792,6 +785,8 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
                 .map_err(StepError::Refused)?;
         }
         let tol = TIME_EVENT_TOLERANCE * t_end.abs().max(h_s);
+        // Inputs that do not move hold their values: nothing to write back.
+        let moving = self.inputs_move();
         let mut t = t0;
         let mut held = u0;
         while t < t_end {
@@ -799,20 +794,23 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
                 Some(te) if te > t && te < t_end - tol => te,
                 _ => t_end,
             };
-            self.integrate(t0, &u0, t, t_next)?;
+            self.integrate(t0, &u0, t, t_next, !moving)?;
             t = t_next;
             if t < t_end {
                 self.t = t;
-                self.write_inputs(&mut held, &inputs_along(&u0, &self.rates, Self::N_U, t0, t));
+                if moving {
+                    let u = inputs_along(&u0, &self.rates, Self::N_U, t0, t);
+                    self.write_inputs(&mut held, &u);
+                }
                 self.settle(&held, &[false; MAX_EVENTS][..nz])
                     .map_err(|e| StepError::Failed(format!("time event at t = {t} s: {e}")))?;
             }
         }
         self.t = t_end;
-        self.write_inputs(
-            &mut held,
-            &inputs_along(&u0, &self.rates, Self::N_U, t0, t_end),
-        );
+        if moving {
+            let u = inputs_along(&u0, &self.rates, Self::N_U, t0, t_end);
+            self.write_inputs(&mut held, &u);
+        }
         self.model
             .check(&self.point(&held))
             .map_err(StepError::Failed)?;
@@ -823,15 +821,16 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         Ok(())
     }
 
-    /// Integrates from `t_a` to `t_b` with the inputs moving from `u0` at `t0`.
+    /// Integrates from `t_a` to `t_b` with the inputs moving from `u0` at `t0` (`still`: no
+    /// input moves).
     fn integrate(
         &mut self,
         t0: f64,
         u0: &[f64; MAX_INPUTS],
         t_a: f64,
         t_b: f64,
+        still: bool,
     ) -> Result<(), StepError> {
-        let still = !self.inputs_move();
         // Borrowed in place: moving the solver out and back would copy it twice.
         let Some(solver) = self.solver.as_mut() else {
             return Err(StepError::Failed("the model is not initialized".to_owned()));
@@ -845,7 +844,13 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
             failure: None,
             still,
         };
-        let result = solver.integrate(&mut ode, t_a, &mut self.y, &mut self.quad, t_b);
+        let call = Call {
+            t0: t_a,
+            t_end: t_b,
+            y: &mut self.y,
+            quad: &mut self.quad,
+        };
+        let result = solver.integrate(&mut ode, call);
         let failure = ode.failure.take();
         if let Some(f) = failure {
             return Err(StepError::Failed(f));
