@@ -661,25 +661,20 @@ impl<M: Fmi2Model> Instance<M> {
     // ---------------------------------------------------------------------------------------
     // Getters and setters
 
-    /// `fmi2GetReal`.
-    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
-        flatten(self.run(m::GET_REAL, |s| s.op_get_real(vrs, values)))
-    }
-
-    pub(crate) fn op_get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Op<Status> {
-        let name = m::GET_REAL.name;
+    /// Reads the variables `vrs` of type `ty` into `values`, each by `read` (for the getter
+    /// `name`): every one must be readable, and the lengths must agree.
+    fn read_into<T>(
+        &mut self,
+        name: &'static str,
+        ty: VarType,
+        vrs: &[u32],
+        values: &mut [T],
+        read: fn(&mut M, u32) -> Result<T, String>,
+    ) -> Op<Status> {
         self.same_len(name, vrs.len(), values.len())?;
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let info = self.readable(name, VarType::Real, vr)?;
-            *out = match self.model.get_real(vr) {
-                // A value the equations overflowed to (e.g. from states an importer set far
-                // outside the model's range) is not handed out as a result.
-                Ok(v) if !v.is_finite() => {
-                    return self.fail(
-                        name,
-                        format_args!("{} = {v} is not a finite number", info.name),
-                    );
-                }
+            let info = self.readable(name, ty, vr)?;
+            *out = match read(&mut self.model, vr) {
                 Ok(v) => v,
                 Err(e) => {
                     return self.fail(name, format_args!("{} cannot be read: {e}", info.name));
@@ -687,6 +682,41 @@ impl<M: Fmi2Model> Instance<M> {
             };
         }
         Ok(Status::Ok)
+    }
+
+    /// Sets the variables `vrs` of type `ty`, already checked, to `values`, each by `write`
+    /// (for the setter `name`), and traces each.
+    fn write_checked<T: Copy + std::fmt::Display>(
+        &mut self,
+        name: &'static str,
+        ty: VarType,
+        vrs: &[u32],
+        values: &[T],
+        write: fn(&mut M, u32, T) -> Result<(), String>,
+    ) -> Op<Status> {
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.known(ty, vr);
+            self.trace(|| format!("{name}: {} = {x}", v.name));
+            if let Err(e) = write(&mut self.model, vr, x) {
+                return self.fail(name, format!("{} = {x}: {e}", v.name));
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2GetReal`.
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
+        flatten(self.run(m::GET_REAL, |s| s.op_get_real(vrs, values)))
+    }
+
+    pub(crate) fn op_get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Op<Status> {
+        self.read_into(
+            m::GET_REAL.name,
+            VarType::Real,
+            vrs,
+            values,
+            finite_real::<M>,
+        )
     }
 
     /// `fmi2GetInteger`.
@@ -695,18 +725,13 @@ impl<M: Fmi2Model> Instance<M> {
     }
 
     pub(crate) fn op_get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Op<Status> {
-        let name = m::GET_INTEGER.name;
-        self.same_len(name, vrs.len(), values.len())?;
-        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let info = self.readable(name, VarType::Integer, vr)?;
-            *out = match self.model.get_integer(vr) {
-                Ok(v) => v,
-                Err(e) => {
-                    return self.fail(name, format_args!("{} cannot be read: {e}", info.name));
-                }
-            };
-        }
-        Ok(Status::Ok)
+        self.read_into(
+            m::GET_INTEGER.name,
+            VarType::Integer,
+            vrs,
+            values,
+            M::get_integer,
+        )
     }
 
     /// `fmi2GetBoolean`.
@@ -715,18 +740,13 @@ impl<M: Fmi2Model> Instance<M> {
     }
 
     pub(crate) fn op_get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Op<Status> {
-        let name = m::GET_BOOLEAN.name;
-        self.same_len(name, vrs.len(), values.len())?;
-        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let info = self.readable(name, VarType::Boolean, vr)?;
-            *out = match self.model.get_boolean(vr) {
-                Ok(v) => v,
-                Err(e) => {
-                    return self.fail(name, format_args!("{} cannot be read: {e}", info.name));
-                }
-            };
-        }
-        Ok(Status::Ok)
+        self.read_into(
+            m::GET_BOOLEAN.name,
+            VarType::Boolean,
+            vrs,
+            values,
+            M::get_boolean,
+        )
     }
 
     /// `fmi2GetString`: the values are in [`Instance::last_strings`] afterwards.
@@ -800,14 +820,7 @@ impl<M: Fmi2Model> Instance<M> {
                 return self.fail(name, e);
             }
         }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let v = self.known(VarType::Integer, vr);
-            self.trace(|| format!("{name}: {} = {x}", v.name));
-            if let Err(e) = self.model.set_integer(vr, x) {
-                return self.fail(name, format!("{} = {x}: {e}", v.name));
-            }
-        }
-        Ok(Status::Ok)
+        self.write_checked(name, VarType::Integer, vrs, values, M::set_integer)
     }
 
     /// `fmi2SetBoolean`.
@@ -821,14 +834,7 @@ impl<M: Fmi2Model> Instance<M> {
         for (&vr, x) in vrs.iter().zip(values) {
             self.settable_to(name, VarType::Boolean, vr, Some(x))?;
         }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let v = self.known(VarType::Boolean, vr);
-            self.trace(|| format!("{name}: {} = {x}", v.name));
-            if let Err(e) = self.model.set_boolean(vr, x) {
-                return self.fail(name, format!("{} = {x}: {e}", v.name));
-            }
-        }
-        Ok(Status::Ok)
+        self.write_checked(name, VarType::Boolean, vrs, values, M::set_boolean)
     }
 
     /// `fmi2SetString`.
@@ -1446,12 +1452,8 @@ impl<M: Fmi2Model> Instance<M> {
 
     pub(crate) fn op_get_continuous_states(&mut self, x: &mut [f64]) -> Op<Status> {
         let name = m::GET_CONTINUOUS_STATES.name;
-        self.count(name, "nx", x.len(), M::N_STATES)?;
-        if let Err(e) = self.model.get_continuous_states(x) {
-            return Err(self.model_failure(name, e, true));
-        }
-        self.returned(name, "x", x, f64::is_finite, "a finite number")?;
-        Ok(Status::Ok)
+        let get = M::get_continuous_states;
+        self.finite_from_model(name, ("nx", M::N_STATES), "x", x, get)
     }
 
     /// `fmi2GetDerivatives`: `dx.len()` must be `N_STATES`; non-finite derivatives are refused.
@@ -1461,12 +1463,8 @@ impl<M: Fmi2Model> Instance<M> {
 
     pub(crate) fn op_get_derivatives(&mut self, dx: &mut [f64]) -> Op<Status> {
         let name = m::GET_DERIVATIVES.name;
-        self.count(name, "nx", dx.len(), M::N_STATES)?;
-        if let Err(e) = self.model.get_derivatives(dx) {
-            return Err(self.model_failure(name, e, true));
-        }
-        self.returned(name, "derivatives", dx, f64::is_finite, "a finite number")?;
-        Ok(Status::Ok)
+        let get = M::get_derivatives;
+        self.finite_from_model(name, ("nx", M::N_STATES), "derivatives", dx, get)
     }
 
     /// `fmi2GetEventIndicators`: `z.len()` must be `N_EVENT_INDICATORS`.
@@ -1476,17 +1474,32 @@ impl<M: Fmi2Model> Instance<M> {
 
     pub(crate) fn op_get_event_indicators(&mut self, z: &mut [f64]) -> Op<Status> {
         let name = m::GET_EVENT_INDICATORS.name;
-        self.count(name, "ni", z.len(), M::N_EVENT_INDICATORS)?;
-        if let Err(e) = self.model.get_event_indicators(z) {
-            return Err(self.model_failure(name, e, true));
-        }
-        self.returned(
+        let get = M::get_event_indicators;
+        self.finite_from_model(
             name,
+            ("ni", M::N_EVENT_INDICATORS),
             "eventIndicators",
             z,
-            f64::is_finite,
-            "a finite number",
-        )?;
+            get,
+        )
+    }
+
+    /// The array `out` (`what`) filled by the model's `get` for `name`: its length must be
+    /// `len = (the C length argument, its declared value)`, a model error may discard, and
+    /// every element must be a finite number. (The nominals differ: positive, and no discard.)
+    fn finite_from_model(
+        &mut self,
+        name: &'static str,
+        len: (&str, usize),
+        what: &str,
+        out: &mut [f64],
+        get: fn(&mut M, &mut [f64]) -> Result<(), ModelError>,
+    ) -> Op<Status> {
+        self.count(name, len.0, out.len(), len.1)?;
+        if let Err(e) = get(&mut self.model, out) {
+            return Err(self.model_failure(name, e, true));
+        }
+        self.returned(name, what, out, f64::is_finite, "a finite number")?;
         Ok(Status::Ok)
     }
 
@@ -1622,4 +1635,16 @@ impl<M: Fmi2Model> Instance<M> {
 /// The status of an operation that returns only a status.
 fn flatten(result: Op<Status>) -> Status {
     result.unwrap_or_else(|s| s)
+}
+
+/// Reads the Real `vr` of `model`, refusing a value that is not finite: one the equations
+/// overflowed to (e.g. from states an importer set far outside the model's range) is not handed
+/// out as a result.
+fn finite_real<M: Fmi2Model>(model: &mut M, vr: u32) -> Result<f64, String> {
+    let v = model.get_real(vr)?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("its value {v} is not a finite number"))
+    }
 }

@@ -57,6 +57,16 @@ fn keyed(with_key: bool, fused: bool) -> Keyed {
     }
 }
 
+/// A fresh solver with `settings` at the known start: the solver, the state and zero
+/// quadratures.
+fn at_start(settings: Settings) -> (Radau5<2>, [f64; 2], [f64; MAX_QUAD]) {
+    (
+        Radau5::<2>::new(settings),
+        StiffLinear::y0(),
+        [0.0; MAX_QUAD],
+    )
+}
+
 /// Runs `n` calls of `dt` from the known start; returns the worst error of
 /// y against the exact solution (in units of the absolute tolerance), the
 /// quadratures and the solver.
@@ -66,9 +76,7 @@ fn run(
     n: usize,
     dt: f64,
 ) -> (f64, [f64; MAX_QUAD], Radau5<2>) {
-    let mut s = Radau5::<2>::new(settings);
-    let mut y = StiffLinear::y0();
-    let mut q = [0.0; MAX_QUAD];
+    let (mut s, mut y, mut q) = at_start(settings);
     let mut worst: f64 = 0.0;
     for k in 0..n {
         let t0 = k as f64 * dt;
@@ -79,6 +87,18 @@ fn run(
         }
     }
     (worst, q, s)
+}
+
+/// The two quadratures of `a` agree with those of `b` within `rel` of their size.
+fn assert_quadratures_agree(a: &[f64; MAX_QUAD], b: &[f64; MAX_QUAD], rel: f64) {
+    for k in 0..2 {
+        assert!(
+            (a[k] - b[k]).abs() < rel * b[k].abs(),
+            "{k}: {} {}",
+            a[k],
+            b[k]
+        );
+    }
 }
 
 #[test]
@@ -96,14 +116,7 @@ fn continuing_calls_interpolate_within_tolerance() {
     assert!(err_c < 5.0, "{err_c}");
     assert!(err_n < 5.0, "{err_n}");
     // quadratures agree within the tolerance of their size
-    for k in 0..2 {
-        assert!(
-            (q_c[k] - q_n[k]).abs() < 1e-5 * q_n[k].abs(),
-            "{k}: {} {}",
-            q_c[k],
-            q_n[k]
-        );
-    }
+    assert_quadratures_agree(&q_c, &q_n, 1e-5);
 }
 
 #[test]
@@ -111,24 +124,14 @@ fn quadratures_from_newton_match_evaluated_ones() {
     let st = Settings::default();
     let (_, q_f, s_f) = run(&mut keyed(true, true), st, 300, 1e-4);
     let (_, q_e, _) = run(&mut keyed(true, false), st, 300, 1e-4);
-    for k in 0..2 {
-        assert!(
-            (q_f[k] - q_e[k]).abs() < 1e-7 * q_e[k].abs(),
-            "{k}: {} {}",
-            q_f[k],
-            q_e[k]
-        );
-    }
+    assert_quadratures_agree(&q_f, &q_e, 1e-7);
     assert!(s_f.stats().steps > 0);
 }
 
 #[test]
 fn a_changed_key_or_state_restarts() {
-    let st = Settings::default();
     let mut sys = keyed(true, true);
-    let mut s = Radau5::<2>::new(st);
-    let mut y = StiffLinear::y0();
-    let mut q = [0.0; MAX_QUAD];
+    let (mut s, mut y, mut q) = at_start(Settings::default());
     s.integrate(&mut sys, 0.0, &mut y, &mut q, 1e-3).unwrap();
     s.integrate(&mut sys, 1e-3, &mut y, &mut q, 2e-3).unwrap();
     let before = s.stats().interpolated;
@@ -164,9 +167,7 @@ fn a_changed_key_or_state_restarts() {
 fn save_restore_is_bit_exact_with_a_pending_step() {
     let st = Settings::default();
     let mut sys = keyed(true, true);
-    let mut a = Radau5::<2>::new(st);
-    let mut y = StiffLinear::y0();
-    let mut q = [0.0; MAX_QUAD];
+    let (mut a, mut y, mut q) = at_start(st);
     let dt = 3e-5;
     let mut t = 0.0;
     let mut pending_seen = 0;
