@@ -244,6 +244,22 @@ pub fn check_random_programs_as<M: Fmi2Model>(
     total
 }
 
+/// The programs a suite runs by default, in a release build in seconds.
+pub const FAST_PROGRAMS: u64 = 1000;
+
+/// The seeds of a suite's programs: `FMU_SEQUENCES` programs (default [`FAST_PROGRAMS`])
+/// from the seed `FMU_SEQUENCES_SEED` (default 0).
+pub fn seeds_from_env() -> std::ops::Range<u64> {
+    let env = |name: &str| {
+        std::env::var(name).ok().map(|v| {
+            v.parse::<u64>()
+                .unwrap_or_else(|_| panic!("{name}={v} is not a number"))
+        })
+    };
+    let first = env("FMU_SEQUENCES_SEED").unwrap_or(0);
+    first..first + env("FMU_SEQUENCES").unwrap_or(FAST_PROGRAMS)
+}
+
 /// Declares the test `random_api_sequences_keep_every_property` for the model type `$model`
 /// (by default to reach [`Depth::ANY`]):
 /// 1000 seeded programs (`prng::program`; `FMU_SEQUENCES=<programs>` and
@@ -257,20 +273,11 @@ macro_rules! sequence_suite {
     (model_exchange $model:ty) => {
         #[test]
         fn random_model_exchange_sequences_keep_every_property() {
-            let env = |name: &str| {
-                std::env::var(name).ok().map(|v| {
-                    v.parse::<u64>()
-                        .unwrap_or_else(|_| panic!("{name}={v} is not a number"))
-                })
-            };
-            const FAST: u64 = 1000;
-            let n = env("FMU_SEQUENCES").unwrap_or(FAST);
-            let first = env("FMU_SEQUENCES_SEED").unwrap_or(0);
             api_ops::check_random_programs_as::<$model>(
                 fmi2_cs::FmuType::ModelExchange,
-                first..first + n,
+                api_ops::seeds_from_env(),
                 prng::program,
-                FAST,
+                api_ops::FAST_PROGRAMS,
                 api_ops::Depth::MODEL_EXCHANGE,
             );
         }
@@ -278,16 +285,12 @@ macro_rules! sequence_suite {
     ($model:ty, $depth:expr) => {
         #[test]
         fn random_api_sequences_keep_every_property() {
-            let env = |name: &str| {
-                std::env::var(name).ok().map(|v| {
-                    v.parse::<u64>()
-                        .unwrap_or_else(|_| panic!("{name}={v} is not a number"))
-                })
-            };
-            const FAST: u64 = 1000;
-            let n = env("FMU_SEQUENCES").unwrap_or(FAST);
-            let first = env("FMU_SEQUENCES_SEED").unwrap_or(0);
-            api_ops::check_random_programs::<$model>(first..first + n, prng::program, FAST, $depth);
+            api_ops::check_random_programs::<$model>(
+                api_ops::seeds_from_env(),
+                prng::program,
+                api_ops::FAST_PROGRAMS,
+                $depth,
+            );
         }
     };
 }
