@@ -3,25 +3,15 @@
 //! builds and runs each). One FMU per build: every FMU crate exports the same `fmi2*` C
 //! symbols, so two of them do not link into one binary.
 
-#[cfg(not(any(
-    all(
-        feature = "valve",
-        not(any(feature = "piston-pump", feature = "accumulator", feature = "needle-valve"))
-    ),
-    all(
-        feature = "piston-pump",
-        not(any(feature = "valve", feature = "accumulator", feature = "needle-valve"))
-    ),
-    all(
-        feature = "accumulator",
-        not(any(feature = "valve", feature = "piston-pump", feature = "needle-valve"))
-    ),
-    all(
-        feature = "needle-valve",
-        not(any(feature = "valve", feature = "piston-pump", feature = "accumulator"))
-    ),
-)))]
-compile_error!("turn on exactly one FMU feature (with --no-default-features for a rig FMU)");
+/// How many FMU features are on: exactly one must be.
+const FMU_FEATURES: usize = cfg!(feature = "valve") as usize
+    + cfg!(feature = "piston-pump") as usize
+    + cfg!(feature = "accumulator") as usize
+    + cfg!(feature = "needle-valve") as usize;
+const _: () = assert!(
+    FMU_FEATURES == 1,
+    "turn on exactly one FMU feature (with --no-default-features for a rig FMU)"
+);
 
 /// The model of the FMU.
 #[cfg(feature = "valve")]
