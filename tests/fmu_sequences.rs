@@ -4,7 +4,8 @@
 //! the FMI state machine, refusals of invalid arguments that change nothing, explained
 //! statuses, finite values, bit-exact replays from restored states, state-byte round trips,
 //! bounded time per call). Also replays every committed fuzzer case of
-//! `tests/cases/api_sequence/`.
+//! `tests/cases/api_sequence/` (Co-Simulation) and `tests/cases/api_sequence_me/` (Model
+//! Exchange).
 //!
 //! Fast by default (about 2 s in a release build). Long mode: `FMU_SEQUENCES=<programs>`
 //! (and `FMU_SEQUENCES_SEED=<first seed>`); scripts/reliability runs 200 000.
@@ -17,7 +18,7 @@ mod reliability;
 use std::time::Duration;
 
 use pc_flow_control_valve::ValveFmu;
-use reliability::api_ops::{self, Depth, Limits, Summary};
+use reliability::api_ops::{self, Depth, Limits};
 use reliability::prng;
 
 // Random programs keep every property; the run reaches every reachable state and exercises
@@ -33,39 +34,7 @@ sequence_suite!(
 );
 sequence_suite!(model_exchange ValveFmu);
 
-/// Every committed fuzzer case (tests/cases/api_sequence/*.bin) still keeps every property.
-#[test]
-fn fuzz_regression_cases() {
-    // FMU_CASES_DIR replays another directory, e.g. a whole fuzz corpus.
-    let (dir, paths) = reliability::regression_cases("api_sequence");
-    assert!(!paths.is_empty(), "no cases in {dir}");
-    // FMU_CASES_LIST=1 prints what each case did.
-    let list = std::env::var_os("FMU_CASES_LIST").is_some();
-    let mut total = Summary::default();
-    for path in &paths {
-        let data = std::fs::read(path).expect("read case");
-        let result =
-            std::panic::catch_unwind(|| api_ops::run::<ValveFmu>(&data, &Limits::default()));
-        match result {
-            Ok(s) => {
-                if list {
-                    println!(
-                        "{}\t{:?}\t{}\t{}\t{}\t{}",
-                        path.display(),
-                        s.by_state,
-                        s.steps_ok,
-                        s.steps_discarded,
-                        s.replays,
-                        s.round_trips
-                    );
-                }
-                total.add(&s);
-            }
-            Err(_) => panic!("{} violates a property (message above)", path.display()),
-        }
-    }
-    println!("{} regression cases: {total}", paths.len());
-}
+sequence_suite!(regression_cases ValveFmu);
 
 /// The checks are live: with a zero time budget per call, the first call is reported with the
 /// property and the call history.

@@ -450,7 +450,7 @@ fn valve_base() -> sbc::Base<pc_flow_control_valve::ValveFmu> {
 #[test]
 fn fuzz_regression_cases() {
     // FMU_CASES_DIR replays another directory, e.g. a whole fuzz corpus.
-    let (dir, entries) = reliability::regression_cases("state_bytes");
+    let (dir, entries) = reliability::api_ops::regression_cases("state_bytes");
     let mut base = valve_base();
     let (mut n, mut accepted) = (0, 0);
     // FMU_CASES_LIST=1 prints each case with its outcome.
@@ -477,60 +477,10 @@ fn fuzz_regression_cases() {
     println!("{n} state-bytes cases pass ({accepted} accepted and stepped, the rest refused)");
 }
 
-/// Writes a seed corpus and a dictionary for `cargo fuzz run state_bytes` (used by
-/// scripts/reliability): genuine states of every stage in the four framings of
-/// `state_bytes_check`, and the payload's field names.
+/// Writes the seed corpus and dictionary of the fuzz target `state_bytes` for the valve
+/// (`state_bytes_check::write_fuzz_seeds`; run by scripts/reliability).
 #[test]
-#[ignore = "writes fuzz/corpus/state_bytes; run by scripts/reliability"]
+#[ignore = "writes the fuzz seeds of FUZZ_SEEDS_DIR and FUZZ_DICT; run by scripts/reliability"]
 fn write_fuzz_seeds() {
-    use fmi2_cs::{Fmi2Model, Instance};
-    use pc_flow_control_valve::ValveFmu;
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz");
-    let corpus = root.join("corpus/state_bytes");
-    std::fs::create_dir_all(&corpus).expect("corpus dir");
-    let base = valve_base();
-    let mut seeds: Vec<Vec<u8>> = Vec::new();
-    let genuine = base.bytes.clone();
-    seeds.push([&[0u8][..], &genuine].concat());
-    seeds.push([&[1u8][..], &base.model_bytes].concat());
-    seeds.push(vec![2, 0, 0, 0]);
-    seeds.push(vec![3, 0, 0, 0]);
-    // Payloads of other stages (before initialization, with rates, after a discard).
-    let mut i = Instance::<ValveFmu>::new_with_memory_log("seed", ValveFmu::GUID, None, false)
-        .expect("instantiate");
-    seeds.push([&[1u8][..], &i.model().serialize_state()].concat());
-    i.setup_experiment(None, 0.0, None);
-    i.enter_initialization_mode();
-    i.set_real_input_derivatives(&[vr("p_u")], &[1], &[1e9]);
-    seeds.push([&[1u8][..], &i.model().serialize_state()].concat());
-    i.exit_initialization_mode();
-    i.do_step(0.0, 1e-3, false);
-    seeds.push([&[1u8][..], &i.model().serialize_state()].concat());
-    for (k, s) in seeds.iter().enumerate() {
-        std::fs::write(corpus.join(format!("seed{k}")), s).expect("write seed");
-    }
-    // Dictionary: every JSON key of the payload, and a few number spellings.
-    let text = String::from_utf8_lossy(&base.model_bytes).into_owned();
-    let mut keys: Vec<&str> = text.split('"').skip(1).step_by(2).collect();
-    keys.sort_unstable();
-    keys.dedup();
-    let mut dict = String::from(
-        "# JSON keys of the valve's state payload (written by tests/fmu_state_bytes.rs)\n",
-    );
-    for k in keys {
-        dict.push_str(&format!("\"\\\"{k}\\\"\"\n"));
-    }
-    for t in [
-        "null",
-        "true",
-        "false",
-        "-0.0",
-        "1e308",
-        "-1e308",
-        "5e-324",
-        "18446744073709551615",
-    ] {
-        dict.push_str(&format!("\"{t}\"\n"));
-    }
-    std::fs::write(root.join("state_bytes.dict"), dict).expect("write dict");
+    sbc::write_fuzz_seeds(&valve_base(), &[("p_u", 2.1e6)]);
 }

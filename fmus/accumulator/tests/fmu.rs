@@ -37,9 +37,10 @@ me_suite!(
 );
 
 // Random call programs (`tests/common/reliability/api_ops.rs`), Co-Simulation and Model
-// Exchange.
+// Exchange, and the committed fuzzer cases of both (`tests/cases/`).
 sequence_suite!(hybrid_model::Simulation<accumulator::model::Node, 1>);
 sequence_suite!(model_exchange hybrid_model::Simulation<accumulator::model::Node, 1>);
+sequence_suite!(regression_cases hybrid_model::Simulation<accumulator::model::Node, 1>);
 
 // Arbitrary bytes into fmi2DeSerializeFMUstate of a Co-Simulation instance in the middle of a
 // run, in the four framings of `tests/common/reliability/state_bytes_check.rs`.

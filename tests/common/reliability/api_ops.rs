@@ -63,6 +63,18 @@ impl Default for Limits {
     }
 }
 
+impl Limits {
+    /// The limits of the fuzz targets (`fuzz/fuzz_targets/api_sequence*.rs`): 2 s per call,
+    /// so that a slow call is reported well before libFuzzer's own timeout of the whole
+    /// program (10 s in scripts/reliability).
+    pub fn fuzzing() -> Limits {
+        Limits {
+            per_call: Duration::from_secs(2),
+            ..Limits::default()
+        }
+    }
+}
+
 /// What a run did (summed over runs by the callers).
 #[derive(Debug, Clone, Default)]
 pub struct Summary {
@@ -260,15 +272,97 @@ pub fn seeds_from_env() -> std::ops::Range<u64> {
     first..first + env("FMU_SEQUENCES").unwrap_or(FAST_PROGRAMS)
 }
 
+/// The regression cases of a fuzz target, sorted: `tests/cases/<target>/*.bin` of the
+/// repository (found from the including crate's directory up, so that the rig FMUs' tests find
+/// them too), or every file of the directory `FMU_CASES_DIR` when it is set (e.g. a whole fuzz
+/// corpus). Also returns the directory, for messages.
+pub fn regression_cases(target: &str) -> (String, Vec<std::path::PathBuf>) {
+    let custom = std::env::var("FMU_CASES_DIR").ok();
+    let dir = custom.clone().unwrap_or_else(|| {
+        let sub = format!("tests/cases/{target}");
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .ancestors()
+            .map(|d| d.join(&sub))
+            .find(|d| d.is_dir())
+            .unwrap_or_else(|| panic!("no {sub} above {}", env!("CARGO_MANIFEST_DIR")))
+            .display()
+            .to_string()
+    });
+    let mut paths: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{dir}: {e}"))
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.is_file() && (custom.is_some() || p.extension().is_some_and(|e| e == "bin")))
+        .collect();
+    paths.sort();
+    (dir, paths)
+}
+
+/// Replays the committed cases of the fuzz target `target` (`api_sequence`: Co-Simulation,
+/// `api_sequence_me`: Model Exchange) on `M`, panicking with the case that violates a
+/// property. `FMU_CASES_LIST=1` prints what each case did.
+pub fn replay_cases<M: Fmi2Model>(target: &str) -> Summary {
+    let ty = if target.ends_with("_me") {
+        FmuType::ModelExchange
+    } else {
+        FmuType::CoSimulation
+    };
+    let (dir, paths) = regression_cases(target);
+    assert!(!paths.is_empty(), "no cases in {dir}");
+    let list = std::env::var_os("FMU_CASES_LIST").is_some();
+    let mut total = Summary::default();
+    for path in &paths {
+        let data = std::fs::read(path).expect("read case");
+        let result = std::panic::catch_unwind(|| run_as::<M>(ty, &data, &Limits::default()));
+        match result {
+            Ok(s) => {
+                if list {
+                    println!(
+                        "{}\t{:?}\t{}\t{}\t{}\t{}",
+                        path.display(),
+                        s.by_state,
+                        s.steps_ok,
+                        s.steps_discarded,
+                        s.replays,
+                        s.round_trips
+                    );
+                }
+                total.add(&s);
+            }
+            Err(_) => panic!(
+                "{} violates a property on {} (message above)",
+                path.display(),
+                M::MODEL_IDENTIFIER
+            ),
+        }
+    }
+    println!(
+        "{}: {} {target} cases: {total}",
+        M::MODEL_IDENTIFIER,
+        paths.len()
+    );
+    total
+}
+
 /// Declares the test `random_api_sequences_keep_every_property` for the model type `$model`
 /// (by default to reach [`Depth::ANY`]):
 /// 1000 seeded programs (`prng::program`; `FMU_SEQUENCES=<programs>` and
-/// `FMU_SEQUENCES_SEED=<first seed>` for a long run). The
+/// `FMU_SEQUENCES_SEED=<first seed>` for a long run); with `model_exchange`, the same in
+/// Model Exchange; with `regression_cases`, the test `fuzz_regression_cases` replaying every
+/// committed case of both interface types ([`replay_cases`]). The
 /// including crate has the modules `api_ops` and `prng` (`tests/common/reliability/`).
 #[allow(unused_macros)]
 macro_rules! sequence_suite {
     ($model:ty) => {
         sequence_suite!($model, api_ops::Depth::ANY);
+    };
+    (regression_cases $model:ty) => {
+        /// Every committed fuzzer case (`tests/cases/api_sequence/` in Co-Simulation,
+        /// `tests/cases/api_sequence_me/` in Model Exchange) still keeps every property.
+        #[test]
+        fn fuzz_regression_cases() {
+            api_ops::replay_cases::<$model>("api_sequence");
+            api_ops::replay_cases::<$model>("api_sequence_me");
+        }
     };
     (model_exchange $model:ty) => {
         #[test]

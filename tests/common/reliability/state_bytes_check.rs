@@ -278,15 +278,83 @@ fn check_accepted<M: Fmi2Model>(fmu: &mut Instance<M>) {
     }
 }
 
+/// Writes a seed corpus and a dictionary for the fuzz target `state_bytes` on `M` (for
+/// scripts/reliability, through the ignored tests `write_fuzz_seeds`): into the directory
+/// `FUZZ_SEEDS_DIR` the genuine state of `base` framed as it is (framing 0), its payload and
+/// the payloads of three other stages (instantiated; in initialization mode with `before`
+/// set; after a first step of 1 ms) in framing 1, and empty edit lists (framings 2 and 3);
+/// into the file `FUZZ_DICT` every JSON key of the payload and a few number spellings.
+pub fn write_fuzz_seeds<M: Fmi2Model>(base: &Base<M>, before: &[(&str, f64)]) {
+    let var = |name: &str| {
+        std::env::var(name).unwrap_or_else(|_| panic!("{name} is not set (scripts/reliability)"))
+    };
+    let (dir, dict_path) = (var("FUZZ_SEEDS_DIR"), var("FUZZ_DICT"));
+    std::fs::create_dir_all(&dir).expect("corpus dir");
+    let framed = |framing: u8, body: &[u8]| [&[framing][..], body].concat();
+    let mut seeds = vec![
+        framed(0, &base.bytes),
+        framed(1, &base.model_bytes),
+        vec![2, 0, 0, 0],
+        vec![3, 0, 0, 0],
+    ];
+    let mut i =
+        Instance::<M>::new_with_memory_log("seed", M::GUID, None, false).expect("instantiate");
+    seeds.push(framed(1, &i.model().serialize_state()));
+    i.setup_experiment(None, 0.0, None);
+    for (name, x) in before {
+        i.set_real(&[vr::<M>(name)], &[*x]);
+    }
+    i.enter_initialization_mode();
+    seeds.push(framed(1, &i.model().serialize_state()));
+    i.exit_initialization_mode();
+    i.do_step(0.0, 1e-3, false);
+    seeds.push(framed(1, &i.model().serialize_state()));
+    for (k, s) in seeds.iter().enumerate() {
+        std::fs::write(format!("{dir}/seed{k}"), s).expect("write seed");
+    }
+    let text = String::from_utf8_lossy(&base.model_bytes).into_owned();
+    let mut keys: Vec<&str> = text.split('"').skip(1).step_by(2).collect();
+    keys.sort_unstable();
+    keys.dedup();
+    let mut dict = format!(
+        "# JSON keys of the state payload of {} (state_bytes_check::write_fuzz_seeds)\n",
+        M::MODEL_IDENTIFIER
+    );
+    for k in keys {
+        dict.push_str(&format!("\"\\\"{k}\\\"\"\n"));
+    }
+    for t in [
+        "null",
+        "true",
+        "false",
+        "-0.0",
+        "1e308",
+        "-1e308",
+        "5e-324",
+        "18446744073709551615",
+    ] {
+        dict.push_str(&format!("\"{t}\"\n"));
+    }
+    std::fs::write(&dict_path, dict).expect("write dict");
+}
+
 /// Declares the test `random_state_bytes_are_refused_or_restored_sanely` for the model type
 /// `$model` with a [`Base`] of `$before` and `$after`: `$cases` seeded inputs to [`check`],
 /// a quarter in each framing (random bytes; the genuine payload with bits flipped, inside a
 /// genuine header; edits with and without the checksum fixed). Some must be accepted and
-/// some refused. The including crate has the modules `state_bytes_check` and `prng`
+/// some refused. Also the ignored test `write_fuzz_seeds` ([`write_fuzz_seeds`] of the same
+/// base). The including crate has the modules `state_bytes_check` and `prng`
 /// (`tests/common/reliability/`).
 #[allow(unused_macros)]
 macro_rules! state_bytes_suite {
     ($model:ty, $before:expr, $after:expr, $cases:expr) => {
+        #[test]
+        #[ignore = "writes the fuzz seeds of FUZZ_SEEDS_DIR and FUZZ_DICT; run by scripts/reliability"]
+        fn write_fuzz_seeds() {
+            let base = state_bytes_check::Base::<$model>::new($before, $after);
+            state_bytes_check::write_fuzz_seeds(&base, $before);
+        }
+
         #[test]
         fn random_state_bytes_are_refused_or_restored_sanely() {
             let mut base = state_bytes_check::Base::<$model>::new($before, $after);
