@@ -920,31 +920,37 @@ impl<M: Fmi2Model> Instance<M> {
     /// be in (a `stepComplete` state in a Model Exchange instance, an `eventMode` state in a
     /// Co-Simulation instance).
     fn same_type_state(&mut self, func: &str, machine: MachineState) -> Op<()> {
-        if machine.exists_for(self.fmu_type) {
-            Ok(())
-        } else {
-            self.fail(
-                func,
-                format!(
-                    "the FMU state was taken in state {}, which a {} instance does not have",
-                    machine.name(),
-                    self.fmu_type.name()
-                ),
-            )
+        match self.foreign_type_state(machine) {
+            None => Ok(()),
+            Some(why) => self.fail(func, why),
         }
     }
 
+    /// Why a state taken in `machine` cannot be restored into this instance, if it cannot.
+    fn foreign_type_state(&self, machine: MachineState) -> Option<String> {
+        (!machine.exists_for(self.fmu_type)).then(|| {
+            format!(
+                "the FMU state was taken in state {}, which a {} instance does not have",
+                machine.name(),
+                self.fmu_type.name()
+            )
+        })
+    }
+
+    /// Every refusal says `refused <n> bytes: <reason>`, a state of the other interface type
+    /// too (its bytes are well formed, but the state cannot be restored here).
     pub(crate) fn op_deserialize(&mut self, bytes: &[u8]) -> Op<FmuState<M>> {
-        match state_bytes::decode(&self.model, bytes) {
-            Ok(state) => {
-                self.same_type_state(m::DESERIALIZE_FMU_STATE.name, state.machine)?;
-                Ok(state)
-            }
-            Err(e) => self.fail(
-                m::DESERIALIZE_FMU_STATE.name,
-                format!("refused {} bytes: {e}", bytes.len()),
-            ),
-        }
+        let why = match state_bytes::decode(&self.model, bytes) {
+            Ok(state) => match self.foreign_type_state(state.machine) {
+                None => return Ok(state),
+                Some(why) => why,
+            },
+            Err(e) => e.to_string(),
+        };
+        self.fail(
+            m::DESERIALIZE_FMU_STATE.name,
+            format!("refused {} bytes: {why}", bytes.len()),
+        )
     }
 
     // ---------------------------------------------------------------------------------------

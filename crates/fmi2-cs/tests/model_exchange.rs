@@ -550,6 +550,17 @@ fn fmu_states_across_the_model_exchange_states() {
     );
     assert_eq!(c.set_fmu_state(&in_event), Status::Error);
     assert!(errors(&mut c).contains("state eventMode, which a Co-Simulation instance"));
+    // Nor its bytes, refused as every other refused bytes are.
+    let bytes = i.serialize_fmu_state(&in_event).unwrap();
+    assert_eq!(c.deserialize_fmu_state(&bytes).err(), Some(Status::Error));
+    assert_eq!(
+        errors(&mut c),
+        format!(
+            "fmi2DeSerializeFMUstate: refused {} bytes: the FMU state was taken in state \
+             eventMode, which a Co-Simulation instance does not have",
+            bytes.len()
+        )
+    );
 }
 
 #[test]
