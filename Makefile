@@ -14,7 +14,7 @@
 #   make study   a design study on Dask: STUDY=studies/<name>.toml OUT=<dir> [SAMPLES=<n>]
 #                [SCHEDULER=tcp://HOST:PORT] (default: the tolerance study into target/study/)
 #   make study-bench  samples/s of the study runner: serial loop, Dask with 1 and 2 workers
-#   make reliability  the long reliability runs (fuzzing, API sequences, stress, valgrind; ~45 min)
+#   make reliability  the long reliability runs (fuzzing, API sequences, stress, valgrind; over an hour)
 #   make clean   remove build outputs (target/); `make distclean` also removes .venv
 
 SHELL := /bin/bash
@@ -58,7 +58,7 @@ help:
 	@echo "make bench      cargo bench --bench fig6, Fig. 6 through fmpy (figures in $(TARGET_DIR)/bench)"
 	@echo "make study      STUDY=studies/<name>.toml OUT=<dir> [SAMPLES=<n>] [SCHEDULER=tcp://HOST:PORT]"
 	@echo "make study-bench  samples/s of the study runner (serial, Dask 1 and 2 workers)"
-	@echo "make reliability  long runs: scripts/reliability all (about 45 min; docs/RELIABILITY.md)"
+	@echo "make reliability  long runs: scripts/reliability all (over an hour; docs/RELIABILITY.md)"
 	@echo "make clean      remove target/ (make distclean also removes .venv)"
 
 bootstrap:
