@@ -12,14 +12,97 @@ use fmi2_cs::Status;
 use fmi2_cs::sys;
 use fmi2_cs::testing::{self, LoadedFmu, Rec, Recorder};
 
-/// The valve library, loaded once per test process (by the shared `tests/common`).
+/// The library of this thread's FMU ([`use_fmu`]; the valve unless another was chosen),
+/// loaded once per test process.
 pub fn lib() -> &'static LoadedFmu {
-    crate::common::fmu()
+    current_fmu().map_or_else(crate::common::fmu, |f| f.lib)
 }
 
-/// `modelDescription.xml`, parsed and checked by `fmi2_build` (by the shared `tests/common`).
+/// The `modelDescription.xml` of this thread's FMU ([`use_fmu`]; the valve unless another was
+/// chosen), parsed and checked by `fmi2_build`.
 pub fn md() -> &'static ModelDescription {
-    crate::common::model_description()
+    current_fmu().map_or_else(crate::common::model_description, |f| f.md)
+}
+
+/// One FMU of the workspace: its loaded library and its model description.
+pub struct Fmu {
+    /// Its crate's package name (`pc-flow-control-valve`, `piston-pump`, ...).
+    pub package: &'static str,
+    /// The library.
+    pub lib: &'static LoadedFmu,
+    /// Its `modelDescription.xml`.
+    pub md: &'static ModelDescription,
+}
+
+thread_local! {
+    static CURRENT: std::cell::Cell<Option<&'static Fmu>> = const { std::cell::Cell::new(None) };
+}
+
+/// Makes `fmu` the FMU of [`lib`], [`md`], [`vr`] and [`CFmu`] on this thread (a test's own
+/// thread: tests run in parallel, each on one FMU).
+pub fn use_fmu(fmu: &'static Fmu) {
+    CURRENT.with(|c| c.set(Some(fmu)));
+}
+
+/// The FMU chosen with [`use_fmu`] on this thread, if any.
+pub fn current_fmu() -> Option<&'static Fmu> {
+    CURRENT.with(std::cell::Cell::get)
+}
+
+/// The valve (the top-level crate) as an [`Fmu`].
+pub fn valve_fmu() -> &'static Fmu {
+    static VALVE: std::sync::OnceLock<Fmu> = std::sync::OnceLock::new();
+    VALVE.get_or_init(|| Fmu {
+        package: "pc-flow-control-valve",
+        lib: crate::common::fmu(),
+        md: crate::common::model_description(),
+    })
+}
+
+/// The rig FMU of the crate `fmus/<package>` (`piston-pump`, `accumulator`, `needle-valve`),
+/// loaded once per test process: its library from the profile directory of this test
+/// binary, built there first by `cargo build --lib -p <package>` (same profile) so that it is
+/// never older than its sources.
+pub fn rig_fmu(package: &'static str) -> &'static Fmu {
+    static RIG: std::sync::Mutex<Vec<&'static Fmu>> = std::sync::Mutex::new(Vec::new());
+    let mut loaded = RIG.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    if let Some(f) = loaded.iter().find(|f| f.package == package) {
+        return f;
+    }
+    let exe = std::env::current_exe().expect("test executable path");
+    let deps = exe.parent().expect("deps directory");
+    let profile = deps.parent().expect("profile directory");
+    let mut cmd = std::process::Command::new(env!("CARGO"));
+    cmd.args(["build", "--lib", "-p", package]);
+    if profile.file_name().is_some_and(|n| n == "release") {
+        cmd.arg("--release");
+    }
+    assert!(
+        cmd.status().expect("cargo runs").success(),
+        "building {package} failed"
+    );
+    let file = format!(
+        "{}{}{}",
+        std::env::consts::DLL_PREFIX,
+        package.replace('-', "_"),
+        std::env::consts::DLL_SUFFIX
+    );
+    let path = profile.join(&file);
+    let xml = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fmus")
+        .join(package)
+        .join("modelDescription.xml");
+    let fmu: &'static Fmu = Box::leak(Box::new(Fmu {
+        package,
+        lib: Box::leak(Box::new(LoadedFmu::load(&path).unwrap_or_else(|e| {
+            panic!("{}: {e}", path.display())
+        }))),
+        md: Box::leak(Box::new(fmi2_build::load(&xml).unwrap_or_else(|e| {
+            panic!("{}: {e}", xml.display())
+        }))),
+    }));
+    loaded.push(fmu);
+    fmu
 }
 
 /// The variable `name` of the model description.
@@ -79,6 +162,8 @@ pub struct CFmu {
     /// The log of this instance (its `componentEnvironment`).
     pub rec: Box<Recorder>,
     _callbacks: Box<sys::fmi2CallbackFunctions>,
+    /// The library that made the instance (frees it).
+    owner: &'static LoadedFmu,
 }
 
 // SAFETY: an instance may be moved to another thread (the FMI standard only forbids
@@ -158,6 +243,7 @@ impl CFmu {
             c,
             rec,
             _callbacks: callbacks,
+            owner: lib(),
         })
     }
 
@@ -339,6 +425,97 @@ impl CFmu {
     }
 }
 
+/// The Model Exchange functions of a [`CFmu`] (valid pointers; the catalog calls the raw
+/// functions for invalid ones).
+impl CFmu {
+    /// `fmi2EnterEventMode`.
+    pub fn enter_event(&self) -> Status {
+        // SAFETY: live instance.
+        st(unsafe { (lib().fmi2EnterEventMode)(self.c) })
+    }
+
+    /// `fmi2NewDiscreteStates`, with the event info it wrote.
+    pub fn new_discrete_states(&self) -> (Status, sys::fmi2EventInfo) {
+        let mut info = sys::fmi2EventInfo::default();
+        // SAFETY: live instance, a writable event info.
+        let s = st(unsafe { (lib().fmi2NewDiscreteStates)(self.c, &mut info) });
+        (s, info)
+    }
+
+    /// Event iteration until no new discrete states are needed (at most 20 rounds); the
+    /// first status other than OK, if any.
+    pub fn iterate(&self) -> Status {
+        for _ in 0..20 {
+            let (s, info) = self.new_discrete_states();
+            if s != Status::Ok || info.newDiscreteStatesNeeded == 0 {
+                return s;
+            }
+        }
+        panic!("event iteration does not converge: {:?}", self.take_log());
+    }
+
+    /// `fmi2EnterContinuousTimeMode`.
+    pub fn enter_ct(&self) -> Status {
+        // SAFETY: live instance.
+        st(unsafe { (lib().fmi2EnterContinuousTimeMode)(self.c) })
+    }
+
+    /// `fmi2CompletedIntegratorStep(noSetFMUStatePriorToCurrentPoint = false)`: the status and
+    /// whether the FMU asks for an event.
+    pub fn completed(&self) -> (Status, bool) {
+        let (mut enter, mut terminate) = (0, 0);
+        // SAFETY: live instance, two writable flags.
+        let s = st(unsafe {
+            (lib().fmi2CompletedIntegratorStep)(self.c, 0, &mut enter, &mut terminate)
+        });
+        (s, enter != 0)
+    }
+
+    /// `fmi2SetTime`.
+    pub fn set_time(&self, t: f64) -> Status {
+        // SAFETY: live instance.
+        st(unsafe { (lib().fmi2SetTime)(self.c, t) })
+    }
+
+    /// `fmi2SetContinuousStates`.
+    pub fn set_x(&self, x: &[f64]) -> Status {
+        // SAFETY: live instance, `x.len()` readable values.
+        st(unsafe { (lib().fmi2SetContinuousStates)(self.c, x.as_ptr(), x.len()) })
+    }
+
+    /// `n` values of a Model Exchange array getter.
+    fn me_array(
+        &self,
+        n: usize,
+        get: <sys::fmi2GetDerivativesTYPE as testing::FnOf>::F,
+    ) -> (Status, Vec<f64>) {
+        let mut v = vec![f64::NAN; n];
+        // SAFETY: live instance, `n` writable values.
+        let s = st(unsafe { get(self.c, v.as_mut_ptr(), n) });
+        (s, v)
+    }
+
+    /// `fmi2GetContinuousStates` of the description's `nx` states.
+    pub fn get_x(&self) -> (Status, Vec<f64>) {
+        self.me_array(md().states().len(), lib().fmi2GetContinuousStates)
+    }
+
+    /// `fmi2GetDerivatives` of the description's `nx` states.
+    pub fn get_dx(&self) -> (Status, Vec<f64>) {
+        self.me_array(md().states().len(), lib().fmi2GetDerivatives)
+    }
+
+    /// `fmi2GetEventIndicators` of the description's `ni` indicators.
+    pub fn get_z(&self) -> (Status, Vec<f64>) {
+        self.me_array(md().number_of_event_indicators, lib().fmi2GetEventIndicators)
+    }
+
+    /// `fmi2GetNominalsOfContinuousStates` of the description's `nx` states.
+    pub fn nominals(&self) -> (Status, Vec<f64>) {
+        self.me_array(md().states().len(), lib().fmi2GetNominalsOfContinuousStates)
+    }
+}
+
 impl Default for CFmu {
     fn default() -> Self {
         CFmu::new()
@@ -350,7 +527,7 @@ impl Drop for CFmu {
         if !self.c.is_null() {
             // SAFETY: the live instance, freed exactly once (the recorder outlives it: fields
             // drop after this).
-            unsafe { (lib().fmi2FreeInstance)(self.c) };
+            unsafe { (self.owner.fmi2FreeInstance)(self.c) };
         }
     }
 }
