@@ -131,7 +131,8 @@ impl Recipe {
     /// Whether a new instance reproduces the reference run.
     fn fresh_instance_reproduces(&self) -> bool {
         let f = self.instance();
-        let ok = reference::full_run_of(&f, &self.run).ok() == Some(reference::expected_of(&self.run));
+        let ok =
+            reference::full_run_of(&f, &self.run).ok() == Some(reference::expected_of(&self.run));
         f.assert_no_violations();
         ok
     }
@@ -196,14 +197,17 @@ impl Recipe {
 /// The recipe `name` in `iface` (built once per test, leaked: the cases keep references).
 fn recipe(name: &str, iface: Iface) -> &'static Recipe {
     let me = iface == Iface::Me;
-    let run = |label, init: &[(&'static str, f64)], inputs: &[(usize, &'static str, f64)], steps, h| Run {
-        label,
-        model_exchange: me,
-        init: init.to_vec(),
-        inputs: inputs.to_vec(),
-        steps,
-        h,
-    };
+    let run =
+        |label, init: &[(&'static str, f64)], inputs: &[(usize, &'static str, f64)], steps, h| {
+            Run {
+                label,
+                model_exchange: me,
+                init: init.to_vec(),
+                inputs: inputs.to_vec(),
+                steps,
+                h,
+            }
+        };
     let r = match name {
         "valve" => Recipe {
             name: "valve",
@@ -219,12 +223,23 @@ fn recipe(name: &str, iface: Iface) -> &'static Recipe {
             // the inlet back, the outlet raised). Model Exchange: explicit Euler steps of
             // 0.1 µs (the valve's chamber is stiff) with a small inlet step.
             run: if me {
-                run("valve-me", &[("p_u", P_U0)], &[(5, "p_u", 2.2e6), (12, "h_c", 2.5e-3)], 20, 1e-7)
+                run(
+                    "valve-me",
+                    &[("p_u", P_U0)],
+                    &[(5, "p_u", 2.2e6), (12, "h_c", 2.5e-3)],
+                    20,
+                    1e-7,
+                )
             } else {
                 run(
                     "valve-cs",
                     &[("p_u", P_U0)],
-                    &[(0, "p_u", 14.1e6), (15, "h_c", 1.5e-3), (25, "p_u", 2.1e6), (30, "p_d", 1.1e6)],
+                    &[
+                        (0, "p_u", 14.1e6),
+                        (15, "h_c", 1.5e-3),
+                        (25, "p_u", 2.1e6),
+                        (30, "p_d", 1.1e6),
+                    ],
                     reference::STEPS,
                     reference::H,
                 )
@@ -243,7 +258,11 @@ fn recipe(name: &str, iface: Iface) -> &'static Recipe {
             fail: Ok(("p", -1e12, 1.0)),
             // The delivery pressure up, the shaft slower, then above the relief setting.
             run: run(
-                if me { "piston-pump-me" } else { "piston-pump-cs" },
+                if me {
+                    "piston-pump-me"
+                } else {
+                    "piston-pump-cs"
+                },
                 &[("p", 14e6)],
                 &[(0, "p", 16e6), (15, "n", 100.0), (25, "p", 22.5e6)],
                 40,
@@ -264,9 +283,17 @@ fn recipe(name: &str, iface: Iface) -> &'static Recipe {
             fail: Ok(("dq_dp", -1.0, 1.0)),
             // Charging, one outlet opened, a load conductance.
             run: run(
-                if me { "accumulator-me" } else { "accumulator-cs" },
+                if me {
+                    "accumulator-me"
+                } else {
+                    "accumulator-cs"
+                },
                 &[("q_in", 1e-4)],
-                &[(0, "q_in", 2e-4), (15, "q_out1", 1e-4), (25, "dq_dp", 1e-12)],
+                &[
+                    (0, "q_in", 2e-4),
+                    (15, "q_out1", 1e-4),
+                    (25, "dq_dp", 1e-12),
+                ],
                 40,
                 1e-3,
             ),
@@ -284,7 +311,11 @@ fn recipe(name: &str, iface: Iface) -> &'static Recipe {
             fail: Ok(("p_u", -1e12, 1.0)),
             // Half closed, the inlet up, the outlet close to the inlet (laminar).
             run: run(
-                if me { "needle-valve-me" } else { "needle-valve-cs" },
+                if me {
+                    "needle-valve-me"
+                } else {
+                    "needle-valve-cs"
+                },
                 &[("p_u", 2.1e6), ("p_d", 1.1e6)],
                 &[(0, "opening", 0.5), (15, "p_u", 4e6), (25, "p_d", 3.9995e6)],
                 40,
@@ -331,7 +362,10 @@ impl Cell {
                 match state {
                     St::StepFailed => {
                         let (name, slope, h) = r.fail.expect("a failing step");
-                        ok(f.set_input_derivative(vr(name), 1, slope), "fmi2SetRealInputDerivatives");
+                        ok(
+                            f.set_input_derivative(vr(name), 1, slope),
+                            "fmi2SetRealInputDerivatives",
+                        );
                         assert_eq!(f.do_step(0.0, h), Status::Discard);
                         f.assert_logged(Status::Discard, &["fmi2DoStep", name]);
                     }
@@ -584,7 +618,11 @@ fn rows(r: &Recipe) -> Vec<Row> {
         },
         Row {
             name: "fmi2GetInteger",
-            args: r.integer.map_or("none (no Integer variables)".to_owned(), |(n, _)| n.to_owned()),
+            args: r
+                .integer
+                .map_or("none (no Integer variables)".to_owned(), |(n, _)| {
+                    n.to_owned()
+                }),
             cs: "OOOOOO",
             me: "OOOOOO",
             why: "",
@@ -601,7 +639,11 @@ fn rows(r: &Recipe) -> Vec<Row> {
         },
         Row {
             name: "fmi2GetBoolean",
-            args: r.boolean.map_or("none (no Boolean variables)".to_owned(), |(n, _)| n.to_owned()),
+            args: r
+                .boolean
+                .map_or("none (no Boolean variables)".to_owned(), |(n, _)| {
+                    n.to_owned()
+                }),
             cs: "OOOOOO",
             me: "OOOOOO",
             why: "",
@@ -1003,7 +1045,10 @@ fn rows(r: &Recipe) -> Vec<Row> {
             call: |c| {
                 let (s, v) = c.f.nominals();
                 if s == Status::Ok {
-                    assert!(v.iter().all(|x| x.is_finite() && *x > 0.0), "nominals {v:?}");
+                    assert!(
+                        v.iter().all(|x| x.is_finite() && *x > 0.0),
+                        "nominals {v:?}"
+                    );
                 }
                 Got::Status(s)
             },
@@ -1034,9 +1079,16 @@ fn other_type_message(iface: Iface) -> &'static str {
 /// Runs one catalog cell; returns its table text.
 fn run_cell(r: &'static Recipe, row: &Row, state: St) -> String {
     let mut cell = Cell::new(r, state);
-    let what = format!("{} {}: {} in {}", r.name, r.golden_name(), row.name, state.name());
+    let what = format!(
+        "{} {}: {} in {}",
+        r.name,
+        r.golden_name(),
+        row.name,
+        state.name()
+    );
     let got = (row.call)(&mut cell);
-    let letter = row.expect(r.iface).as_bytes()[r.states().iter().position(|s| *s == state).unwrap()];
+    let letter =
+        row.expect(r.iface).as_bytes()[r.states().iter().position(|s| *s == state).unwrap()];
     match (&got, expected_got(letter)) {
         (Got::Text(t), Got::Text(_)) => {
             let want = if row.name == "fmi2GetVersion" {
@@ -1175,11 +1227,17 @@ fn common_cases(r: &'static Recipe) -> Vec<Case> {
     let bool_var: &'static str = r.boolean.map_or(input, |(n, _)| n);
     let mut v = vec![
         // NULL arrays with a non-zero count, NULL output pointers.
-        case("fmi2GetReal vr[] NULL", done, Error, &["fmi2GetReal", "vr[] is NULL"], |c| {
-            let mut x = 0.0;
-            // SAFETY: live instance; the NULL array is the point.
-            st(unsafe { (lib().fmi2GetReal)(c.c(), null(), 1, &mut x) })
-        }),
+        case(
+            "fmi2GetReal vr[] NULL",
+            done,
+            Error,
+            &["fmi2GetReal", "vr[] is NULL"],
+            |c| {
+                let mut x = 0.0;
+                // SAFETY: live instance; the NULL array is the point.
+                st(unsafe { (lib().fmi2GetReal)(c.c(), null(), 1, &mut x) })
+            },
+        ),
         case(
             "fmi2GetReal value[] NULL",
             done,
@@ -2166,9 +2224,7 @@ fn me_cases(_: &'static Recipe) -> Vec<Case> {
             |c| {
                 let mut term = 0;
                 // SAFETY: live instance; the NULL pointer is the point.
-                st(unsafe {
-                    (lib().fmi2CompletedIntegratorStep)(c.c(), 1, null_mut(), &mut term)
-                })
+                st(unsafe { (lib().fmi2CompletedIntegratorStep)(c.c(), 1, null_mut(), &mut term) })
             },
         ),
         case(
@@ -2179,9 +2235,11 @@ fn me_cases(_: &'static Recipe) -> Vec<Case> {
             |c| {
                 let mut enter = 0;
                 // SAFETY: live instance; the NULL pointer is the point.
-                st(unsafe {
-                    (lib().fmi2CompletedIntegratorStep)(c.c(), 1, &mut enter, null_mut())
-                })
+                st(
+                    unsafe {
+                        (lib().fmi2CompletedIntegratorStep)(c.c(), 1, &mut enter, null_mut())
+                    },
+                )
             },
         ),
         case(
@@ -2232,9 +2290,7 @@ fn me_cases(_: &'static Recipe) -> Vec<Case> {
                 &["fmi2GetNominalsOfContinuousStates", "NULL"],
                 move |c| {
                     // SAFETY: live instance; the NULL array is the point.
-                    st(unsafe {
-                        (lib().fmi2GetNominalsOfContinuousStates)(c.c(), null_mut(), nx)
-                    })
+                    st(unsafe { (lib().fmi2GetNominalsOfContinuousStates)(c.c(), null_mut(), nx) })
                 },
             ),
             case(
@@ -2447,7 +2503,14 @@ fn good_instance(r: &'static Recipe, name: &str, args: InstantiateArgs) -> Case 
 fn run_case(r: &'static Recipe, c: &Case) -> String {
     let mut cell = Cell::new(r, c.state);
     let got = (c.call)(&mut cell);
-    assert_eq!(got, c.expect, "{} {}: {:?}", r.golden_name(), c.name, cell.f.take_log());
+    assert_eq!(
+        got,
+        c.expect,
+        "{} {}: {:?}",
+        r.golden_name(),
+        c.name,
+        cell.f.take_log()
+    );
     let log = cell.f.take_log();
     let mut shown = c.message.borrow().clone();
     // The log of a refused fmi2Instantiate is checked inside the call.
@@ -2460,7 +2523,12 @@ fn run_case(r: &'static Recipe, c: &Case) -> String {
                     && c.needles.iter().all(|n| r.message.contains(n.as_str()))
             })
             .unwrap_or_else(|| {
-                panic!("{} {}: no {got} message with {:?}: {log:?}", r.golden_name(), c.name, c.needles)
+                panic!(
+                    "{} {}: no {got} message with {:?}: {log:?}",
+                    r.golden_name(),
+                    c.name,
+                    c.needles
+                )
             });
         shown = m.message.clone();
     }
@@ -2584,7 +2652,10 @@ fn catalog(r: &'static Recipe) -> String {
     names.sort_unstable();
     let mut all = fmi2_cs::testing::FUNCTIONS.to_vec();
     all.sort_unstable();
-    assert_eq!(names, all, "the catalog must cover exactly the 44 functions");
+    assert_eq!(
+        names, all,
+        "the catalog must cover exactly the 44 functions"
+    );
 
     let states = r.states();
     let mut table = String::from("| function | arguments |");
@@ -2723,7 +2794,10 @@ catalog_tests! {
 fn a_wrong_expectation_is_reported() {
     use_fmu(c_fmu::valve_fmu());
     let r = recipe("valve", Iface::Cs);
-    let mut row = rows(r).into_iter().find(|row| row.name == "fmi2DoStep").expect("row");
+    let mut row = rows(r)
+        .into_iter()
+        .find(|row| row.name == "fmi2DoStep")
+        .expect("row");
     row.cs = "EEEEEE";
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         run_cell(r, &row, St::StepComplete)

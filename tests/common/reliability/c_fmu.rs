@@ -62,44 +62,62 @@ pub fn valve_fmu() -> &'static Fmu {
 /// The rig FMU of the crate `fmus/<package>` (`piston-pump`, `accumulator`, `needle-valve`),
 /// loaded once per test process: its library from the profile directory of this test
 /// binary, built there first by `cargo build --lib -p <package>` (same profile) so that it is
-/// never older than its sources.
+/// never older than its sources. A Windows build of the test (run under wine, where it cannot
+/// start cargo) takes the library that `scripts/windows/test` builds before it.
 pub fn rig_fmu(package: &'static str) -> &'static Fmu {
     static RIG: std::sync::Mutex<Vec<&'static Fmu>> = std::sync::Mutex::new(Vec::new());
-    let mut loaded = RIG.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let mut loaded = RIG
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     if let Some(f) = loaded.iter().find(|f| f.package == package) {
         return f;
     }
     let exe = std::env::current_exe().expect("test executable path");
     let deps = exe.parent().expect("deps directory");
     let profile = deps.parent().expect("profile directory");
-    let mut cmd = std::process::Command::new(env!("CARGO"));
-    cmd.args(["build", "--lib", "-p", package]);
-    if profile.file_name().is_some_and(|n| n == "release") {
-        cmd.arg("--release");
+    if !cfg!(windows) {
+        let mut cmd = std::process::Command::new(env!("CARGO"));
+        // With the features a test build gives the crate (its dev-dependency enables
+        // `fmi2-cs/testing`), so that this build and `cargo test` do not rebuild the library
+        // in turn.
+        cmd.args([
+            "build",
+            "--lib",
+            "-p",
+            package,
+            "--features",
+            "fmi2-cs/testing",
+        ]);
+        if profile.file_name().is_some_and(|n| n == "release") {
+            cmd.arg("--release");
+        }
+        assert!(
+            cmd.status().expect("cargo runs").success(),
+            "building {package} failed"
+        );
     }
-    assert!(
-        cmd.status().expect("cargo runs").success(),
-        "building {package} failed"
-    );
     let file = format!(
         "{}{}{}",
         std::env::consts::DLL_PREFIX,
         package.replace('-', "_"),
         std::env::consts::DLL_SUFFIX
     );
-    let path = profile.join(&file);
+    let path = [profile.join(&file), deps.join(&file)]
+        .into_iter()
+        .find(|p| p.is_file())
+        .unwrap_or_else(|| panic!("{file} not found in {}", profile.display()));
     let xml = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("fmus")
         .join(package)
         .join("modelDescription.xml");
     let fmu: &'static Fmu = Box::leak(Box::new(Fmu {
         package,
-        lib: Box::leak(Box::new(LoadedFmu::load(&path).unwrap_or_else(|e| {
-            panic!("{}: {e}", path.display())
-        }))),
-        md: Box::leak(Box::new(fmi2_build::load(&xml).unwrap_or_else(|e| {
-            panic!("{}: {e}", xml.display())
-        }))),
+        lib: Box::leak(Box::new(
+            LoadedFmu::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())),
+        )),
+        md: Box::leak(Box::new(
+            fmi2_build::load(&xml).unwrap_or_else(|e| panic!("{}: {e}", xml.display())),
+        )),
     }));
     loaded.push(fmu);
     fmu
@@ -507,7 +525,10 @@ impl CFmu {
 
     /// `fmi2GetEventIndicators` of the description's `ni` indicators.
     pub fn get_z(&self) -> (Status, Vec<f64>) {
-        self.me_array(md().number_of_event_indicators, lib().fmi2GetEventIndicators)
+        self.me_array(
+            md().number_of_event_indicators,
+            lib().fmi2GetEventIndicators,
+        )
     }
 
     /// `fmi2GetNominalsOfContinuousStates` of the description's `nx` states.

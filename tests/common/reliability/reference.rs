@@ -231,8 +231,9 @@ pub fn full_run_of(f: &CFmu, run: &Run) -> Result<Vec<Vec<u64>>, String> {
 /// The run on a fresh instance of the type of `run` (computed once per test process and
 /// run label).
 pub fn expected_of(run: &Run) -> Vec<Vec<u64>> {
-    static TRACES: std::sync::Mutex<Vec<(&'static str, Vec<Vec<u64>>)>> =
-        std::sync::Mutex::new(Vec::new());
+    /// Output bits per step.
+    type Trace = Vec<Vec<u64>>;
+    static TRACES: std::sync::Mutex<Vec<(&'static str, Trace)>> = std::sync::Mutex::new(Vec::new());
     let mut traces = TRACES
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
@@ -248,7 +249,8 @@ pub fn expected_of(run: &Run) -> Vec<Vec<u64>> {
         ..Default::default()
     })
     .unwrap_or_else(|log| panic!("{}: fmi2Instantiate: {log:?}", run.label));
-    let t = full_run_of(&f, run).unwrap_or_else(|e| panic!("{}: the reference run: {e}", run.label));
+    let t =
+        full_run_of(&f, run).unwrap_or_else(|e| panic!("{}: the reference run: {e}", run.label));
     traces.push((run.label, t.clone()));
     t
 }
