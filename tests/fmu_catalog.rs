@@ -114,6 +114,7 @@ impl Recipe {
 
     fn args(&self) -> InstantiateArgs {
         InstantiateArgs {
+            name: Some(CString::new(self.name).expect("no NUL")),
             fmu_type: match self.iface {
                 Iface::Cs => sys::fmi2Type_fmi2CoSimulation,
                 Iface::Me => sys::fmi2Type_fmi2ModelExchange,
@@ -2095,6 +2096,61 @@ fn valve_cases(r: &'static Recipe) -> Vec<Case> {
     v
 }
 
+/// FMU states of the other interface type (DESIGN.md: a state of a machine state the
+/// instance's type does not have is refused; states of instantiated move between the types).
+fn other_type_state_cases(r: &'static Recipe) -> Vec<Case> {
+    /// The serialized state of an instance of the other type, initialized (`init`) or not.
+    fn other_type_bytes(c: &Cell, init: bool) -> Vec<u8> {
+        let run = Run {
+            model_exchange: c.r.iface == Iface::Cs,
+            ..c.r.run.clone()
+        };
+        let mut args = c.r.args();
+        args.fmu_type = if run.model_exchange {
+            sys::fmi2Type_fmi2ModelExchange
+        } else {
+            sys::fmi2Type_fmi2CoSimulation
+        };
+        let other = CFmu::instantiate(&args).expect("an instance of the other type");
+        if init {
+            reference::initialize_for(&other, &run).unwrap_or_else(|e| panic!("{e}"));
+        }
+        let (s, state) = other.get_state();
+        assert_eq!(s, Status::Ok);
+        let (s, bytes) = other.serialize(state);
+        assert_eq!(s, Status::Ok);
+        bytes
+    }
+    let other = match r.iface {
+        Iface::Cs => "a Model Exchange instance's state in continuousTimeMode",
+        Iface::Me => "a Co-Simulation instance's state in stepComplete",
+    };
+    vec![
+        case(
+            format!("fmi2DeSerializeFMUstate of {other}"),
+            initialized(r),
+            Status::Error,
+            &["fmi2DeSerializeFMUstate"],
+            |c| {
+                let bytes = other_type_bytes(c, true);
+                c.f.deserialize(&bytes).0
+            },
+        ),
+        case(
+            "fmi2DeSerializeFMUstate and fmi2SetFMUstate of the other type's state in instantiated",
+            St::Instantiated,
+            Status::Ok,
+            &[],
+            |c| {
+                let bytes = other_type_bytes(c, false);
+                let (s, state) = c.f.deserialize(&bytes);
+                assert_eq!(s, Status::Ok, "{:?}", c.f.take_log());
+                c.f.set_state(state)
+            },
+        ),
+    ]
+}
+
 /// The cases of Model Exchange only: array sizes, NULL arrays, NaN states and times, time
 /// going back, NULL event info and flags (on an instance in continuousTimeMode at `t = 0`
 /// unless said otherwise). `fmi2SetTime` back within the last completed step is allowed (the
@@ -2686,6 +2742,7 @@ fn catalog(r: &'static Recipe) -> String {
         Iface::Cs => cs_cases(r),
         Iface::Me => me_cases(r),
     });
+    cases.extend(other_type_state_cases(r));
     cases.extend((r.extra)(r));
     cases.extend(instantiate_cases(r));
     let mut args = String::from("| case | state | status | message |\n|---|---|---|---|\n");
