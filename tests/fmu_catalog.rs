@@ -232,18 +232,7 @@ fn recipe(name: &str, iface: Iface) -> &'static Recipe {
                     1e-7,
                 )
             } else {
-                run(
-                    "valve-cs",
-                    &[("p_u", P_U0)],
-                    &[
-                        (0, "p_u", 14.1e6),
-                        (15, "h_c", 1.5e-3),
-                        (25, "p_u", 2.1e6),
-                        (30, "p_d", 1.1e6),
-                    ],
-                    reference::STEPS,
-                    reference::H,
-                )
+                reference::valve_run()
             },
             extra: valve_cases,
         },
