@@ -473,13 +473,27 @@ fn finite_if_ok(s: Status, values: &[f64], what: &str) -> Got {
 /// The 44 functions (the order of the standard's header).
 #[allow(clippy::too_many_lines)]
 fn rows(r: &Recipe) -> Vec<Row> {
-    let (int_args, int_cs, int_me) = match r.integer {
-        Some((n, v)) => (format!("{n} = {v}"), "OOeEEE", "OOeEEE"),
-        None => ("none (no Integer variables)".to_owned(), "OOOEEE", "OOOEEE"),
+    // Setting a fixed parameter after initialization is an Error of the variable, not of the
+    // state; with no variable of the type, the call sets nothing.
+    let fixed_why = "Error after initialization (stepComplete, eventMode): a fixed parameter may \
+                     only be set before initialization ends";
+    let (int_args, int_cs, int_me, int_why) = match r.integer {
+        Some((n, v)) => (format!("{n} = {v}"), "OOeEEE", "OOeEEE", fixed_why),
+        None => (
+            "none (no Integer variables)".to_owned(),
+            "OOOEEE",
+            "OOOEEE",
+            "",
+        ),
     };
-    let (bool_args, bool_cs, bool_me) = match r.boolean {
-        Some((n, v)) => (format!("{n} = {v}"), "OOeEEE", "OOeEEE"),
-        None => ("none (no Boolean variables)".to_owned(), "OOOEEE", "OOOEEE"),
+    let (bool_args, bool_cs, bool_me, bool_why) = match r.boolean {
+        Some((n, v)) => (format!("{n} = {v}"), "OOeEEE", "OOeEEE", fixed_why),
+        None => (
+            "none (no Boolean variables)".to_owned(),
+            "OOOEEE",
+            "OOOEEE",
+            "",
+        ),
     };
     let (nx, ni) = nx_ni();
     vec![
@@ -673,8 +687,7 @@ fn rows(r: &Recipe) -> Vec<Row> {
             args: int_args,
             cs: int_cs,
             me: int_me,
-            why: "Error in stepComplete and eventMode: a fixed parameter may only be set before \
-                  initialization ends; in continuousTimeMode no discrete variable may be set",
+            why: int_why,
             call: |c| match c.r.integer {
                 Some((n, v)) => Got::Status(c.f.set_integer(&[vr(n)], &[v])),
                 None => Got::Status(c.f.set_integer(&[], &[])),
@@ -685,8 +698,7 @@ fn rows(r: &Recipe) -> Vec<Row> {
             args: bool_args,
             cs: bool_cs,
             me: bool_me,
-            why: "Error in stepComplete and eventMode: a fixed parameter may only be set before \
-                  initialization ends; in continuousTimeMode no discrete variable may be set",
+            why: bool_why,
             call: |c| {
                 let Some((n, v)) = c.r.boolean else {
                     // SAFETY: live instance, zero-length arrays.
@@ -1031,7 +1043,8 @@ fn rows(r: &Recipe) -> Vec<Row> {
             args: format!("nx = {nx}"),
             cs: "xxxxxx",
             me: "OOOOOO",
-            why: "OK in every state: the nominals are fixed (the layer's choice, DESIGN.md)",
+            why: "OK in instantiated too: the 2.0 table allows it, the 2.0.3 errata add \
+                  initializationMode; the layer allows the union (DESIGN.md)",
             call: |c| {
                 let (s, v) = c.f.nominals();
                 if s == Status::Ok {
@@ -2721,7 +2734,7 @@ fn catalog(r: &'static Recipe) -> String {
             got.join(" | ")
         )
         .unwrap();
-        if row.expect(r.iface).contains(['e', 'D']) && !row.why.is_empty() {
+        if !row.why.is_empty() && row.expect(r.iface).contains(|l| l != 'x') {
             writeln!(notes, "- `{}`: {}", row.name, row.why).unwrap();
         }
     }
