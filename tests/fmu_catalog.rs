@@ -2307,8 +2307,64 @@ fn me_cases(_: &'static Recipe) -> Vec<Case> {
             &["fmi2SetReal", "NaN"],
             |c| c.f.set_real(&[vr(c.r.input)], &[f64::NAN]),
         ),
+        case(
+            "fmi2SetTime before the last event",
+            ContinuousTimeMode,
+            Error,
+            &["fmi2SetTime", "0.000001", "goes backwards"],
+            |c| {
+                assert_eq!(c.f.set_time(2e-6), Status::Ok);
+                assert_eq!(c.f.enter_event(), Status::Ok);
+                c.f.set_time(1e-6)
+            },
+        ),
+        case(
+            "fmi2EnterContinuousTimeMode right after fmi2ExitInitializationMode",
+            InitializationMode,
+            Ok,
+            &[],
+            |c| {
+                assert_eq!(c.f.exit(), Status::Ok, "{:?}", c.f.take_log());
+                c.f.enter_ct()
+            },
+        ),
     ];
     if nx > 0 {
+        v.extend([
+            case(
+                "fmi2SetContinuousStates then fmi2GetContinuousStates: the same bits",
+                ContinuousTimeMode,
+                Ok,
+                &[],
+                |c| {
+                    let x: Vec<f64> = c.f.get_x().1.iter().map(|x| x * (1.0 + 1e-9)).collect();
+                    let s = c.f.set_x(&x);
+                    assert_eq!(c_fmu::bits(&c.f.get_x().1), c_fmu::bits(&x));
+                    s
+                },
+            ),
+            case(
+                "fmi2GetDirectionalDerivative of each derivative by each state",
+                ContinuousTimeMode,
+                Ok,
+                &[],
+                |c| {
+                    let states = md().states();
+                    for (_, dx) in &states {
+                        for (known, _) in &states {
+                            let mut d = f64::NAN;
+                            let s = directional(c, &dx.name, &known.name, 1.0, &mut d);
+                            if s != Status::Ok {
+                                return s;
+                            }
+                            assert!(d.is_finite(), "d {} / d {} = {d}", dx.name, known.name);
+                        }
+                    }
+                    Status::Ok
+                },
+            ),
+        ]);
+
         let nx_1 = format!("{}", nx - 1);
         v.extend([
             case(
