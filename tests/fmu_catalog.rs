@@ -138,6 +138,11 @@ impl Recipe {
         ok
     }
 
+    /// Whether the recipe reaches `state` (stepFailed needs a failing step).
+    fn reachable(&self, state: St) -> bool {
+        state != St::StepFailed || self.fail.is_ok()
+    }
+
     fn golden_name(&self) -> String {
         let t = match self.iface {
             Iface::Cs => "cs",
@@ -2780,7 +2785,16 @@ fn catalog(r: &'static Recipe) -> String {
     let mut notes = String::new();
     let mut cells = 0;
     for row in &rows {
-        let got: Vec<String> = states.iter().map(|&s| run_cell(r, row, s)).collect();
+        let got: Vec<String> = states
+            .iter()
+            .map(|&s| {
+                if r.reachable(s) {
+                    run_cell(r, row, s)
+                } else {
+                    "n/r".to_owned()
+                }
+            })
+            .collect();
         cells += got.len();
         writeln!(
             table,
