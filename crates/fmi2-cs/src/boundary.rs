@@ -330,6 +330,10 @@ unsafe fn out_value<'a, T>(
     what: &str,
     ptr: *mut T,
 ) -> Op<&'a mut T> {
+    // A single value, not an array: its NULL message says no length.
+    if ptr.is_null() {
+        return inst.fail(func, format!("{what} is NULL"));
+    }
     // SAFETY: forwarded.
     let s = unsafe { out_slice(inst, func, what, ptr, 1) }?;
     Ok(&mut s[0])
