@@ -2,7 +2,9 @@
 //! `dlopen`, all 44 functions resolved ([`fmi2_cs::testing::LoadedFmu`], found and loaded by
 //! the shared `tests/common`), an instance wrapper that logs into a [`Recorder`] and can be
 //! instantiated with any arguments, and variables looked up in the model description
-//! (through `fmi2_build`, never a hand-made list).
+//! (through `fmi2_build`, never a hand-made list). A test may choose another FMU of the
+//! workspace for its thread ([`use_fmu`], [`rig_fmu`]): the functions and the wrapper then use
+//! that FMU's library and description.
 
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
