@@ -152,21 +152,33 @@ impl<const N: usize> Solver<N> {
         }
     }
 
-    /// Writes what a rollback of a step needs into `slot` (Radau: its warm state and
-    /// counters, not the whole solver), copying once into storage that is kept.
-    fn checkpoint_into(&self, slot: &mut SolverCheckpoint<N>) {
-        match (self, &mut *slot) {
-            (Solver::Radau(r), SolverCheckpoint::Radau(c)) => r.checkpoint_into(c),
-            (Solver::Radau(r), _) => *slot = SolverCheckpoint::Radau(r.checkpoint()),
-            (Solver::Rk4(r), _) => *slot = SolverCheckpoint::Rk4(r.clone()),
-            (Solver::Quadrature, _) => *slot = SolverCheckpoint::Quadrature,
+    /// Prepares `slot` for the rollback of a step that integrates once: Radau undoes its
+    /// last call itself ([`Radau5::undo_last_call`]), RK4 is copied whole.
+    fn begin_step(&mut self, slot: &mut SolverCheckpoint<N>) {
+        match self {
+            Solver::Radau(r) => {
+                r.forget_undo();
+                *slot = SolverCheckpoint::RadauLastCall;
+            }
+            Solver::Rk4(r) => *slot = SolverCheckpoint::Rk4(r.clone()),
+            Solver::Quadrature => *slot = SolverCheckpoint::Quadrature,
         }
     }
 
-    /// Back to `cp` (taken from this solver).
+    /// Before the first of several integrations in one step (a time event inside it): a
+    /// Radau solver's undo of its last call would not reach back, so its warm state and
+    /// counters are copied into `slot`.
+    fn before_several(&self, slot: &mut SolverCheckpoint<N>) {
+        if let Solver::Radau(r) = self {
+            *slot = SolverCheckpoint::Radau(r.checkpoint());
+        }
+    }
+
+    /// Back to where [`begin_step`](Self::begin_step) found the solver.
     fn rollback(&mut self, cp: &SolverCheckpoint<N>) {
         match (self, cp) {
             (Solver::Radau(r), SolverCheckpoint::Radau(c)) => r.rollback(c),
+            (Solver::Radau(r), SolverCheckpoint::RadauLastCall) => r.undo_last_call(),
             (s @ Solver::Rk4(_), SolverCheckpoint::Rk4(c)) => *s = Solver::Rk4(c.clone()),
             _ => {}
         }
@@ -202,7 +214,10 @@ impl<const N: usize> Solver<N> {
 #[derive(Debug, Clone)]
 #[allow(clippy::large_enum_variant)] // inline so a rollback copy does not allocate
 enum SolverCheckpoint<const N: usize> {
+    /// Radau's warm state and counters (a step that integrates several times).
     Radau(stiff_ode::Checkpoint<N>),
+    /// Radau undoes its last call (a step that integrates once).
+    RadauLastCall,
     Rk4(Rk4<N>),
     Quadrature,
 }
@@ -746,11 +761,12 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         }
         self.check_input_ramps(h_s).map_err(StepError::Refused)?;
         // Everything a step changes, copied without allocating (of the integrator only what
-        // a rollback needs). A step changes neither z_accepted nor the inputs' rates.
+        // a rollback needs, see Solver::begin_step). A step changes neither z_accepted nor
+        // the inputs' rates.
         let model = self.model.clone();
         let (t, y, quad, t_accepted) = (self.t, self.y, self.quad, self.t_accepted);
-        if let Some(s) = &self.solver {
-            s.checkpoint_into(&mut self.undo);
+        if let Some(s) = self.solver.as_mut() {
+            s.begin_step(&mut self.undo);
         }
         let result = self.step_inner(h_s);
         if result.is_err() {
@@ -796,6 +812,12 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
                 Some(te) if te > t && te < t_end - tol => te,
                 _ => t_end,
             };
+            if t == t0
+                && t_next < t_end
+                && let Some(s) = &self.solver
+            {
+                s.before_several(&mut self.undo);
+            }
             self.integrate(t0, &u0, t, t_next, !moving)?;
             t = t_next;
             if t < t_end {

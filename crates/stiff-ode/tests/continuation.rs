@@ -190,3 +190,61 @@ fn continuation_can_be_switched_off() {
     assert_eq!(s.stats().interpolated, 0);
     assert!(err < 5.0);
 }
+
+/// The warm state of `s` as words, and its counters.
+fn snapshot(s: &Radau5<2>) -> (Vec<u64>, stiff_ode::Stats) {
+    let mut words = Vec::new();
+    s.save_warm(&mut words);
+    (words, *s.stats())
+}
+
+#[test]
+fn undo_last_call_reverts_a_stepping_and_an_answered_call() {
+    let st = Settings::default();
+    let mut sys = keyed(true, true);
+    let (mut s, mut y, mut q) = at_start(st);
+    let dt = 1e-5;
+    let (mut answered, mut stepped) = (0, 0);
+    for k in 0..400 {
+        let t0 = k as f64 * dt;
+        let before = snapshot(&s);
+        let twin = s.clone();
+        let (y0, q0) = (y, q);
+        s.integrate(&mut sys, t0, &mut y, &mut q, t0 + dt).unwrap();
+        let was_answered = s.stats().steps == before.1.steps;
+        if k % 3 == 0 {
+            let moved = snapshot(&s);
+            assert_ne!(moved, before, "call {k} changed nothing");
+            s.undo_last_call();
+            assert_eq!(snapshot(&s), before, "call {k}: undone");
+            // a second undo does nothing
+            s.undo_last_call();
+            assert_eq!(snapshot(&s), before, "call {k}: undone twice");
+            // and the call made again gives what the twin gives
+            let (mut ya, mut qa, mut t) = (y0, q0, twin);
+            t.integrate(&mut sys, t0, &mut ya, &mut qa, t0 + dt)
+                .unwrap();
+            (y, q) = (y0, q0);
+            s.integrate(&mut sys, t0, &mut y, &mut q, t0 + dt).unwrap();
+            assert_eq!(snapshot(&s), snapshot(&t), "call {k}: redone");
+            assert_eq!(y.map(f64::to_bits), ya.map(f64::to_bits));
+            if was_answered {
+                answered += 1;
+            } else {
+                stepped += 1;
+            }
+        }
+    }
+    assert!(answered > 10 && stepped > 3, "{answered} {stepped}");
+}
+
+#[test]
+fn forget_undo_leaves_the_last_call_in_place() {
+    let (mut s, mut y, mut q) = at_start(Settings::default());
+    let mut sys = keyed(true, true);
+    s.integrate(&mut sys, 0.0, &mut y, &mut q, 1e-4).unwrap();
+    let after = snapshot(&s);
+    s.forget_undo();
+    s.undo_last_call();
+    assert_eq!(snapshot(&s), after);
+}

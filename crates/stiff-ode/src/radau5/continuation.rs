@@ -2,8 +2,10 @@
 //! a call that continues the previous one resumes the step in progress, or
 //! answers from its dense output, instead of restarting the method.
 
+use super::state::Warm;
 use super::{EndRates, Point, Radau5};
 use crate::system::{MAX_KEY, MAX_QUAD, OdeSystem};
+use crate::types::Stats;
 
 /// How a call relates to the previous one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -17,6 +19,62 @@ pub(super) enum CallLink {
     /// The call continues the previous one: same key, `t0` is the previous
     /// end, `y` and the quadratures are what it returned.
     Continue,
+}
+
+/// The fields that answering a call from the pending step changes (its undo record).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Answered<const N: usize> {
+    pend: bool,
+    f_end_valid: bool,
+    ret_valid: bool,
+    ret_t: f64,
+    ret_y: [f64; N],
+    ret_q: [f64; MAX_QUAD],
+    key: [f64; MAX_KEY],
+    interpolated: u64,
+}
+
+impl<const N: usize> Default for Answered<N> {
+    fn default() -> Self {
+        Self {
+            pend: false,
+            f_end_valid: false,
+            ret_valid: false,
+            ret_t: 0.0,
+            ret_y: [0.0; N],
+            ret_q: [0.0; MAX_QUAD],
+            key: [0.0; MAX_KEY],
+            interpolated: 0,
+        }
+    }
+}
+
+impl<const N: usize> Answered<N> {
+    /// The record of `warm` and `stats` before an answer.
+    pub(super) fn of(w: &Warm<N>, stats: &Stats) -> Self {
+        Self {
+            pend: w.pend,
+            f_end_valid: w.f_end_valid,
+            ret_valid: w.ret_valid,
+            ret_t: w.ret_t,
+            ret_y: w.ret_y,
+            ret_q: w.ret_q,
+            key: w.key,
+            interpolated: stats.interpolated,
+        }
+    }
+
+    /// Puts those fields back.
+    pub(super) fn restore(&self, w: &mut Warm<N>, stats: &mut Stats) {
+        w.pend = self.pend;
+        w.f_end_valid = self.f_end_valid;
+        w.ret_valid = self.ret_valid;
+        w.ret_t = self.ret_t;
+        w.ret_y = self.ret_y;
+        w.ret_q = self.ret_q;
+        w.key = self.key;
+        stats.interpolated = self.interpolated;
+    }
 }
 
 impl<const N: usize> Radau5<N> {

@@ -32,7 +32,7 @@ use crate::integrator::{Call, Integrator};
 use crate::radau_coeffs::RadauCoeffs;
 use crate::system::{MAX_QUAD, OdeSystem};
 use crate::types::{Settings, SolverError, Stats, StepReport};
-use continuation::CallLink;
+use continuation::{Answered, CallLink};
 use newton::Factors;
 use quadrature::QuadCtl;
 use state::Warm;
@@ -54,6 +54,31 @@ pub struct Radau5<const N: usize> {
     stats: Stats,
     warm: Warm<N>,
     fac: Factors<N>,
+    /// What [`undo_last_call`](Self::undo_last_call) reverts.
+    undo: CallUndo<N>,
+}
+
+/// What the last `integrate` call changed, for [`Radau5::undo_last_call`]: a call that
+/// steps copies the warm state and counters once (the copy its own error path restores
+/// from), a call answered from the pending step records the few fields that changes.
+#[derive(Clone, Copy, Debug)]
+struct CallUndo<const N: usize> {
+    kind: UndoKind,
+    /// Before the last call, if it stepped.
+    stepped: Checkpoint<N>,
+    /// Before the last call, if it was answered from the pending step.
+    answered: Answered<N>,
+}
+
+/// Which record of [`CallUndo`] holds the state before the last call.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum UndoKind {
+    /// No call since [`Radau5::forget_undo`], or it was undone.
+    Nothing,
+    /// In [`CallUndo::stepped`].
+    Stepped,
+    /// In [`CallUndo::answered`].
+    Answered,
 }
 
 /// What [`Radau5::rollback`] needs to put a solver back where
@@ -190,6 +215,14 @@ impl<const N: usize> Radau5<N> {
             stats: Stats::default(),
             warm: Warm::new(),
             fac: Factors::new(),
+            undo: CallUndo {
+                kind: UndoKind::Nothing,
+                stepped: Checkpoint {
+                    warm: Warm::new(),
+                    stats: Stats::default(),
+                },
+                answered: Answered::default(),
+            },
         }
     }
 
@@ -217,6 +250,33 @@ impl<const N: usize> Radau5<N> {
             self.warm.h_lu = 0.0;
         }
         self.stats = cp.stats;
+    }
+
+    /// Nothing to undo until the next `integrate` call (a call refused by the argument
+    /// checks is not recorded, so a caller that may undo calls this first).
+    pub fn forget_undo(&mut self) {
+        self.undo.kind = UndoKind::Nothing;
+    }
+
+    /// Puts the solver back where it was before the last `integrate` call since
+    /// [`forget_undo`](Self::forget_undo), successful or not, counters included: later
+    /// calls give bit-identical results to calls made instead of it. Does nothing if there
+    /// is no such call. Cheaper than a [`checkpoint`](Self::checkpoint) before every call:
+    /// a call that steps copies its warm state once anyway, and a call answered from the
+    /// pending step changes only a few fields.
+    pub fn undo_last_call(&mut self) {
+        match self.undo.kind {
+            UndoKind::Nothing => {}
+            UndoKind::Stepped => {
+                let cp = self.undo.stepped;
+                self.rollback(&cp);
+            }
+            UndoKind::Answered => {
+                let a = self.undo.answered;
+                a.restore(&mut self.warm, &mut self.stats);
+            }
+        }
+        self.undo.kind = UndoKind::Nothing;
     }
 
     /// Step size that will be tried first at the next call (`0` = automatic).
@@ -382,14 +442,18 @@ impl<const N: usize> Integrator<N> for Radau5<N> {
         let nq = sys.n_quadratures().min(MAX_QUAD);
         let link = self.call_link(sys, t0, y, quad, nq);
         if self.inside_pending_step(link, t_end) {
-            // (this cannot fail, so nothing needs saving)
+            // (this cannot fail: saved only for undo_last_call)
+            self.undo.answered = Answered::of(&self.warm, &self.stats);
+            self.undo.kind = UndoKind::Answered;
             self.interpolate_pending(t_end, y, quad, nq);
             let mut rep = StepReport::start(t0);
             rep.t = t_end;
             self.finish(sys, link, t_end, y, quad);
             return Ok(rep);
         }
-        let saved_warm = self.warm;
+        self.undo.stepped.warm = self.warm;
+        self.undo.stepped.stats = self.stats;
+        self.undo.kind = UndoKind::Stepped;
         let mut p = Point {
             t: t0,
             y: *y,
@@ -405,7 +469,7 @@ impl<const N: usize> Integrator<N> for Radau5<N> {
                 Ok(rep)
             }
             Err(e) => {
-                self.warm = saved_warm;
+                self.warm = self.undo.stepped.warm;
                 // the LU factors are a deterministic function of (J, h_lu)
                 if self.warm.h_lu > 0.0 && !self.decompose(self.warm.h_lu) {
                     self.warm.h_lu = 0.0;
@@ -417,6 +481,7 @@ impl<const N: usize> Integrator<N> for Radau5<N> {
 
     fn reset(&mut self) {
         self.warm = Warm::new();
+        self.undo.kind = UndoKind::Nothing;
     }
 
     fn parts(&self) -> (&Settings, &Stats) {
