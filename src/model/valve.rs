@@ -601,6 +601,20 @@ impl HybridModel<N_STATES> for ValveModel {
         }
     }
 
+    /// A step changes the mode, the stored-volume offset of the cavitation switches and
+    /// the inputs (moved along their derivatives), nothing else.
+    fn save_step_undo(&self, undo: &mut Self) {
+        undo.mode = self.mode;
+        undo.stored_offset = self.stored_offset;
+        undo.vars.inputs = self.vars.inputs;
+    }
+
+    fn restore_step_undo(&mut self, undo: &Self) {
+        self.mode = undo.mode;
+        self.stored_offset = undo.stored_offset;
+        self.vars.inputs = undo.vars.inputs;
+    }
+
     /// Refuses a step at whose end the inputs leave what the valve can take (the needle
     /// opening beyond its travel, a negative absolute pressure).
     fn begin_step(&mut self, at: &At<'_, N_STATES>, _h_s: f64) -> ModelResult<()> {

@@ -272,6 +272,20 @@ pub trait HybridModel<const N: usize>:
     /// The integrator Co-Simulation uses (read at initialization).
     fn solver(&self) -> SolverChoice;
 
+    /// Copies into `undo` (a model of this type that the caller keeps) what a
+    /// Co-Simulation step may change in this one, for the rollback of a step that fails:
+    /// by default the whole model. A model whose steps change only a few fields (its
+    /// discrete mode, its inputs, the bookkeeping of its switches) copies just those; its
+    /// tests must show that a failed step leaves it exactly as before.
+    fn save_step_undo(&self, undo: &mut Self) {
+        undo.clone_from(self);
+    }
+
+    /// Puts back what [`save_step_undo`](Self::save_step_undo) copied into `undo`.
+    fn restore_step_undo(&mut self, undo: &Self) {
+        self.clone_from(undo);
+    }
+
     /// Called by Co-Simulation before each communication step of `h_s` from `at` (e.g. to
     /// refuse a step longer than the model allows, or to sample inputs). An `Err` discards
     /// the step.

@@ -299,6 +299,8 @@ pub struct Simulation<M: HybridModel<N>, const N: usize> {
     /// The integrator's part of the rollback copy of the step in progress (kept here so that
     /// each step copies into it once).
     undo: SolverCheckpoint<N>,
+    /// The model's part of that copy ([`HybridModel::save_step_undo`]).
+    undo_model: M,
     /// Declared `[min, max]` of each continuous input (unbounded where none is declared), in
     /// the input's unit: looked up once, not at every step.
     input_ranges: [(f64, f64); MAX_INPUTS],
@@ -524,6 +526,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
             z_accepted: [1.0; MAX_EVENTS],
             t_accepted: f64::MIN,
             undo: SolverCheckpoint::Quadrature,
+            undo_model: M::new(),
             input_ranges: std::array::from_fn(|i| {
                 M::INPUTS
                     .get(i)
@@ -763,14 +766,14 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         // Everything a step changes, copied without allocating (of the integrator only what
         // a rollback needs, see Solver::begin_step). A step changes neither z_accepted nor
         // the inputs' rates.
-        let model = self.model.clone();
+        self.model.save_step_undo(&mut self.undo_model);
         let (t, y, quad, t_accepted) = (self.t, self.y, self.quad, self.t_accepted);
         if let Some(s) = self.solver.as_mut() {
             s.begin_step(&mut self.undo);
         }
         let result = self.step_inner(h_s);
         if result.is_err() {
-            self.model = model;
+            self.model.restore_step_undo(&self.undo_model);
             (self.t, self.y, self.quad, self.t_accepted) = (t, y, quad, t_accepted);
             if let Some(s) = self.solver.as_mut() {
                 s.rollback(&self.undo);
