@@ -52,7 +52,7 @@ fn once(p: &Parameters, h_c: f64, comm: f64, into: &mut Option<Run>) {
 }
 
 /// Looser Radau tolerances tried for the comparison at equal accuracy (the default is 1e-6).
-const LOOSER_RTOLS: [f64; 4] = [2e-6, 3e-6, 5e-6, 1e-5];
+const LOOSER_RTOLS: [f64; 5] = [2e-6, 3e-6, 4e-6, 5e-6, 1e-5];
 
 /// The parameters of each method: reference (Radau rtol 1e-10), RK4 at 1 us, Radau at its
 /// default rtol (1e-6), and `radau@<rtol>`: Radau at another relative tolerance.
@@ -121,15 +121,22 @@ fn main() {
         let (pr, h_c) = method_params("reference");
         let (pk, _) = method_params("rk4");
         let (pa, _) = method_params("radau");
-        let mut r = None;
-        once(&pr, h_c, comm, &mut r);
-        let r = r.unwrap();
-        let mut k = None;
-        let mut a = None;
+        let r = one_run(&pr, h_c, comm);
+        let rk4_err = one_run(&pk, h_c, comm).trace.max_q_d_difference(&r.trace);
+        let equal = loosest_within(&r, rk4_err, h_c, comm);
+        let pe = equal.map(|rtol| {
+            let (mut p, _) = method_params("radau");
+            p.solver.rtol = rtol;
+            p
+        });
+        let (mut k, mut a, mut e) = (None, None, None);
         for _ in 0..ROUNDS {
             once(&pk, h_c, comm, &mut k);
             for _ in 0..RADAU_PER_ROUND {
                 once(&pa, h_c, comm, &mut a);
+                if let Some(pe) = &pe {
+                    once(pe, h_c, comm, &mut e);
+                }
             }
         }
         let (k, a) = (k.unwrap(), a.unwrap());
@@ -141,11 +148,16 @@ fn main() {
             "{:<22} {:>12} {:>12} {:>8} {:>8} {:>6} {:>9} {:>9}",
             "method", "max err q_d", "% of 15 L/m", "steps", "rhs", "jac", "min ms", "median"
         );
-        for (name, x) in [
+        let equal_name = equal.map(|rtol| format!("Radau rtol {rtol:e}"));
+        let mut rows = vec![
             ("reference rtol 1e-10", &r),
             ("RK4 h = 1 us", &k),
             ("Radau rtol 1e-6", &a),
-        ] {
+        ];
+        if let (Some(name), Some(e)) = (&equal_name, &e) {
+            rows.push((name.as_str(), e));
+        }
+        for (name, x) in rows {
             let err = x.trace.max_q_d_difference(&r.trace);
             println!(
                 "{:<22} {:>12.3e} {:>12.5} {:>8} {:>8} {:>6} {:>9.3} {:>9.3}",
@@ -176,7 +188,15 @@ fn main() {
                 _ => println!("instructions: callgrind did not run"),
             }
         }
-        at_equal_accuracy(&r, &k, h_c, comm, rk4_instructions);
+        match (equal, e) {
+            (Some(rtol), Some(e)) => {
+                at_equal_accuracy(rtol, &e, &k, rk4_err, comm, rk4_instructions);
+            }
+            _ => println!(
+                "at equal accuracy: no Radau tolerance of {LOOSER_RTOLS:?} keeps the q_d error \
+                 within RK4's"
+            ),
+        }
     }
 
     // Holding a steady state: 1 h simulated in 10 ms communication steps.
@@ -199,33 +219,46 @@ fn main() {
     );
 }
 
-/// The comparison at equal accuracy: Radau at the loosest of `LOOSER_RTOLS` whose largest q_d
-/// error is still at most RK4's, with its steps and, if counted, its instruction ratio to RK4.
-fn at_equal_accuracy(reference: &Run, rk4: &Run, h_c: f64, comm: f64, rk4_instr: Option<u64>) {
-    let rk4_err = rk4.trace.max_q_d_difference(&reference.trace);
-    let mut best = None;
-    for rtol in LOOSER_RTOLS {
+/// One run of `p` (for its trace and counters).
+fn one_run(p: &Parameters, h_c: f64, comm: f64) -> Run {
+    let mut run = None;
+    once(p, h_c, comm, &mut run);
+    run.expect("one run")
+}
+
+/// The loosest of [`LOOSER_RTOLS`] whose largest q_d error against `reference` is at most
+/// `rk4_err`.
+fn loosest_within(reference: &Run, rk4_err: f64, h_c: f64, comm: f64) -> Option<f64> {
+    LOOSER_RTOLS.into_iter().rev().find(|&rtol| {
         let (mut p, _) = method_params("radau");
         p.solver.rtol = rtol;
-        let mut run = None;
-        once(&p, h_c, comm, &mut run);
-        let run = run.expect("one run");
-        let err = run.trace.max_q_d_difference(&reference.trace);
-        if err <= rk4_err {
-            best = Some((rtol, err, run.stats.steps));
-        }
-    }
-    let Some((rtol, err, steps)) = best else {
-        println!("at equal accuracy: no looser Radau tolerance keeps the q_d error within RK4's");
-        return;
-    };
-    let ratio = rk4_instr
+        one_run(&p, h_c, comm)
+            .trace
+            .max_q_d_difference(&reference.trace)
+            <= rk4_err
+    })
+}
+
+/// The comparison at equal accuracy: Radau at `rtol` (run `e`, timed in the same rounds as
+/// `rk4`), its wall-time ratio to RK4 and, if counted, its instruction ratio.
+fn at_equal_accuracy(
+    rtol: f64,
+    e: &Run,
+    rk4: &Run,
+    rk4_err: f64,
+    comm: f64,
+    rk4_instr: Option<u64>,
+) {
+    let instr = rk4_instr
         .zip(instructions(&format!("radau@{rtol}"), comm))
         .map_or("not counted".to_string(), |(ik, ia)| {
             format!("{:.1}x", ik as f64 / ia as f64)
         });
     println!(
-        "at equal accuracy: Radau rtol {rtol:e} (max err q_d {err:.3e} <= RK4's {rk4_err:.3e}, \
-         {steps} steps), instruction ratio RK4 / Radau {ratio}"
+        "at equal accuracy: Radau rtol {rtol:e} (the loosest of {LOOSER_RTOLS:?} with max err \
+         q_d <= RK4's {rk4_err:.3e}), RK4 / Radau wall time {:.1}x (medians: {:.1}x), \
+         instructions {instr}",
+        rk4.min() / e.min(),
+        rk4.median() / e.median(),
     );
 }
