@@ -79,6 +79,12 @@ pub struct CFmu {
     /// The log of this instance (its `componentEnvironment`).
     pub rec: Box<Recorder>,
     _callbacks: Box<sys::fmi2CallbackFunctions>,
+    /// The library the instance is of (the valve's unless made by [`CFmu::of`]).
+    pub lib: &'static LoadedFmu,
+    /// That library's model description.
+    pub md: &'static ModelDescription,
+    /// The interface type it was instantiated as.
+    pub fmu_type: sys::fmi2Type,
 }
 
 // SAFETY: an instance may be moved to another thread (the FMI standard only forbids
@@ -128,6 +134,32 @@ impl CFmu {
 
     /// `fmi2Instantiate` with `args`; on NULL, the messages logged.
     pub fn instantiate(args: &InstantiateArgs) -> Result<CFmu, Vec<Rec>> {
+        CFmu::instantiate_in(lib(), md(), args)
+    }
+
+    /// An instance of type `fmu_type` of the library `lib` described by `md`, with its GUID;
+    /// panics if that fails.
+    pub fn of(
+        lib: &'static LoadedFmu,
+        md: &'static ModelDescription,
+        fmu_type: sys::fmi2Type,
+    ) -> CFmu {
+        let args = InstantiateArgs {
+            name: Some(CString::new(md.model_name.clone()).expect("name without NUL")),
+            fmu_type,
+            guid: Some(CString::new(md.guid.clone()).expect("GUID without NUL")),
+            ..InstantiateArgs::default()
+        };
+        CFmu::instantiate_in(lib, md, &args)
+            .unwrap_or_else(|log| panic!("fmi2Instantiate failed: {log:?}"))
+    }
+
+    /// `fmi2Instantiate` with `args` in the library `lib` described by `md`.
+    pub fn instantiate_in(
+        lib: &'static LoadedFmu,
+        md: &'static ModelDescription,
+        args: &InstantiateArgs,
+    ) -> Result<CFmu, Vec<Rec>> {
         let rec = Box::new(Recorder::default());
         let mut callbacks = testing::callbacks(Some(&rec));
         if args.null_logger {
@@ -136,7 +168,7 @@ impl CFmu {
         let cstr = |s: &Option<CString>| s.as_ref().map_or(null(), |s| s.as_ptr());
         // SAFETY: valid strings or NULL, callbacks alive as long as the instance (kept in it).
         let c = unsafe {
-            (lib().fmi2Instantiate)(
+            (lib.fmi2Instantiate)(
                 cstr(&args.name),
                 args.fmu_type,
                 cstr(&args.guid),
@@ -158,6 +190,9 @@ impl CFmu {
             c,
             rec,
             _callbacks: callbacks,
+            lib,
+            md,
+            fmu_type: args.fmu_type,
         })
     }
 
@@ -190,44 +225,44 @@ impl CFmu {
     /// `fmi2SetupExperiment(no tolerance, start, no stop time)`.
     pub fn setup(&self, start: f64) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (lib().fmi2SetupExperiment)(self.c, 0, 0.0, start, 0, 0.0) })
+        st(unsafe { (self.lib.fmi2SetupExperiment)(self.c, 0, 0.0, start, 0, 0.0) })
     }
 
     /// `fmi2EnterInitializationMode`.
     pub fn enter(&self) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (lib().fmi2EnterInitializationMode)(self.c) })
+        st(unsafe { (self.lib.fmi2EnterInitializationMode)(self.c) })
     }
 
     /// `fmi2ExitInitializationMode`.
     pub fn exit(&self) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (lib().fmi2ExitInitializationMode)(self.c) })
+        st(unsafe { (self.lib.fmi2ExitInitializationMode)(self.c) })
     }
 
     /// `fmi2Terminate`.
     pub fn terminate(&self) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (lib().fmi2Terminate)(self.c) })
+        st(unsafe { (self.lib.fmi2Terminate)(self.c) })
     }
 
     /// `fmi2Reset`.
     pub fn reset(&self) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (lib().fmi2Reset)(self.c) })
+        st(unsafe { (self.lib.fmi2Reset)(self.c) })
     }
 
     /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = false)`.
     pub fn do_step(&self, t: f64, h: f64) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (lib().fmi2DoStep)(self.c, t, h, 0) })
+        st(unsafe { (self.lib.fmi2DoStep)(self.c, t, h, 0) })
     }
 
     /// `fmi2SetReal`.
     pub fn set_real(&self, vrs: &[u32], values: &[f64]) -> Status {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: live instance, arrays of the given length.
-        st(unsafe { (lib().fmi2SetReal)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
+        st(unsafe { (self.lib.fmi2SetReal)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
     }
 
     /// `fmi2GetReal`.
@@ -235,7 +270,7 @@ impl CFmu {
         let mut values = vec![0.0; vrs.len()];
         // SAFETY: live instance, arrays of the given length.
         let s =
-            unsafe { (lib().fmi2GetReal)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+            unsafe { (self.lib.fmi2GetReal)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         (st(s), values)
     }
 
@@ -243,56 +278,57 @@ impl CFmu {
     pub fn set_integer(&self, vrs: &[u32], values: &[i32]) -> Status {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: live instance, arrays of the given length.
-        st(unsafe { (lib().fmi2SetInteger)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
+        st(unsafe { (self.lib.fmi2SetInteger)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
     }
 
     /// `fmi2GetInteger`.
     pub fn get_integer(&self, vrs: &[u32]) -> (Status, Vec<i32>) {
         let mut values = vec![0; vrs.len()];
         // SAFETY: live instance, arrays of the given length.
-        let s =
-            unsafe { (lib().fmi2GetInteger)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+        let s = unsafe {
+            (self.lib.fmi2GetInteger)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+        };
         (st(s), values)
     }
 
     /// `fmi2SetRealInputDerivatives` of one input.
     pub fn set_input_derivative(&self, vr: u32, order: i32, value: f64) -> Status {
         // SAFETY: live instance, one-element arrays.
-        st(unsafe { (lib().fmi2SetRealInputDerivatives)(self.c, &vr, 1, &order, &value) })
+        st(unsafe { (self.lib.fmi2SetRealInputDerivatives)(self.c, &vr, 1, &order, &value) })
     }
 
     /// `fmi2GetFMUstate` into a new state.
     pub fn get_state(&self) -> (Status, sys::fmi2FMUstate) {
         let mut s: sys::fmi2FMUstate = null_mut();
         // SAFETY: live instance, a valid slot.
-        let r = unsafe { (lib().fmi2GetFMUstate)(self.c, &mut s) };
+        let r = unsafe { (self.lib.fmi2GetFMUstate)(self.c, &mut s) };
         (st(r), s)
     }
 
     /// `fmi2SetFMUstate`.
     pub fn set_state(&self, s: sys::fmi2FMUstate) -> Status {
         // SAFETY: live instance; the layer checks `s` against its registry.
-        st(unsafe { (lib().fmi2SetFMUstate)(self.c, s) })
+        st(unsafe { (self.lib.fmi2SetFMUstate)(self.c, s) })
     }
 
     /// `fmi2FreeFMUstate`.
     pub fn free_state(&self, s: &mut sys::fmi2FMUstate) -> Status {
         // SAFETY: live instance, a valid slot.
-        st(unsafe { (lib().fmi2FreeFMUstate)(self.c, s) })
+        st(unsafe { (self.lib.fmi2FreeFMUstate)(self.c, s) })
     }
 
     /// `fmi2SerializedFMUstateSize` and `fmi2SerializeFMUstate`.
     pub fn serialize(&self, s: sys::fmi2FMUstate) -> (Status, Vec<u8>) {
         let mut size = 0usize;
         // SAFETY: live instance, a valid size slot.
-        let r = st(unsafe { (lib().fmi2SerializedFMUstateSize)(self.c, s, &mut size) });
+        let r = st(unsafe { (self.lib.fmi2SerializedFMUstateSize)(self.c, s, &mut size) });
         if r != Status::Ok {
             return (r, Vec::new());
         }
         let mut bytes = vec![0u8; size];
         // SAFETY: a buffer of `size` bytes.
         let r =
-            unsafe { (lib().fmi2SerializeFMUstate)(self.c, s, bytes.as_mut_ptr().cast(), size) };
+            unsafe { (self.lib.fmi2SerializeFMUstate)(self.c, s, bytes.as_mut_ptr().cast(), size) };
         (st(r), bytes)
     }
 
@@ -300,7 +336,7 @@ impl CFmu {
     pub fn deserialize_into(&self, bytes: &[u8], slot: &mut sys::fmi2FMUstate) -> Status {
         // SAFETY: live instance, `bytes.len()` readable bytes, a valid slot.
         st(unsafe {
-            (lib().fmi2DeSerializeFMUstate)(self.c, bytes.as_ptr().cast(), bytes.len(), slot)
+            (self.lib.fmi2DeSerializeFMUstate)(self.c, bytes.as_ptr().cast(), bytes.len(), slot)
         })
     }
 
@@ -313,7 +349,14 @@ impl CFmu {
 
     /// All Real outputs; panics unless `fmi2GetReal` returns OK.
     pub fn outputs(&self) -> Vec<f64> {
-        let (s, v) = self.get_real(&real_output_vrs());
+        let vrs: Vec<u32> = self
+            .md
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+            .map(|v| v.vr)
+            .collect();
+        let (s, v) = self.get_real(&vrs);
         assert_eq!(
             s,
             Status::Ok,
@@ -339,6 +382,77 @@ impl CFmu {
     }
 }
 
+/// A Model Exchange array getter of the C API (`fmi2GetContinuousStates` and its kind).
+type ArrayGetter = <sys::fmi2GetDerivativesTYPE as testing::FnOf>::F;
+
+/// Model Exchange (thin wrappers, valid pointers; the lengths from the model description).
+impl CFmu {
+    /// `fmi2SetTime`.
+    pub fn set_time(&self, t: f64) -> Status {
+        // SAFETY: live instance.
+        st(unsafe { (self.lib.fmi2SetTime)(self.c, t) })
+    }
+
+    /// `fmi2SetContinuousStates`.
+    pub fn set_continuous_states(&self, x: &[f64]) -> Status {
+        // SAFETY: live instance, `x.len()` readable values.
+        st(unsafe { (self.lib.fmi2SetContinuousStates)(self.c, x.as_ptr(), x.len()) })
+    }
+
+    fn array(&self, get: ArrayGetter, n: usize) -> (Status, Vec<f64>) {
+        let mut v = vec![f64::NAN; n];
+        // SAFETY: live instance, `n` writable values.
+        let s = unsafe { get(self.c, v.as_mut_ptr(), n) };
+        (st(s), v)
+    }
+
+    /// `fmi2GetContinuousStates` of all the description's states.
+    pub fn continuous_states(&self) -> (Status, Vec<f64>) {
+        self.array(self.lib.fmi2GetContinuousStates, self.md.states().len())
+    }
+
+    /// `fmi2GetDerivatives` of all the description's states.
+    pub fn derivatives(&self) -> (Status, Vec<f64>) {
+        self.array(self.lib.fmi2GetDerivatives, self.md.states().len())
+    }
+
+    /// `fmi2GetEventIndicators`, `numberOfEventIndicators` of them.
+    pub fn event_indicators(&self) -> (Status, Vec<f64>) {
+        let n = self.md.number_of_event_indicators;
+        self.array(self.lib.fmi2GetEventIndicators, n)
+    }
+
+    /// `fmi2CompletedIntegratorStep(noSetFMUStatePriorToCurrentPoint = false)`: the status,
+    /// `enterEventMode` and `terminateSimulation`.
+    pub fn completed_integrator_step(&self) -> (Status, bool, bool) {
+        let (mut enter, mut stop) = (0, 0);
+        // SAFETY: live instance, two writable flags.
+        let s = unsafe { (self.lib.fmi2CompletedIntegratorStep)(self.c, 0, &mut enter, &mut stop) };
+        (st(s), enter != 0, stop != 0)
+    }
+
+    /// `fmi2EnterEventMode`.
+    pub fn enter_event_mode(&self) -> Status {
+        // SAFETY: live instance.
+        st(unsafe { (self.lib.fmi2EnterEventMode)(self.c) })
+    }
+
+    /// `fmi2EnterContinuousTimeMode`.
+    pub fn enter_continuous_time_mode(&self) -> Status {
+        // SAFETY: live instance.
+        st(unsafe { (self.lib.fmi2EnterContinuousTimeMode)(self.c) })
+    }
+
+    /// `fmi2NewDiscreteStates`.
+    pub fn new_discrete_states(&self) -> (Status, sys::fmi2EventInfo) {
+        // SAFETY: five integers and a double: all zero is a valid value.
+        let mut e: sys::fmi2EventInfo = unsafe { std::mem::zeroed() };
+        // SAFETY: live instance, a writable event info.
+        let s = unsafe { (self.lib.fmi2NewDiscreteStates)(self.c, &mut e) };
+        (st(s), e)
+    }
+}
+
 impl Default for CFmu {
     fn default() -> Self {
         CFmu::new()
@@ -350,7 +464,7 @@ impl Drop for CFmu {
         if !self.c.is_null() {
             // SAFETY: the live instance, freed exactly once (the recorder outlives it: fields
             // drop after this).
-            unsafe { (lib().fmi2FreeInstance)(self.c) };
+            unsafe { (self.lib.fmi2FreeInstance)(self.c) };
         }
     }
 }
