@@ -45,7 +45,7 @@ use fmi2_build::ModelDescription;
 use fmi2_cs::Status;
 use fmi2_cs::sys;
 use fmi2_cs::testing::LoadedFmu;
-use reliability::c_fmu::{CFmu, bits};
+use reliability::c_fmu::{CFmu, bits, st};
 use reliability::prng::Rng;
 use reliability::reference::P_U0;
 use reliability::state_bytes_check::{self as sbc, Layout, fix_crc, with_payload};
@@ -189,7 +189,8 @@ fn subjects() -> &'static [Subject] {
 }
 
 /// A stage of a run at which the state is saved (the first six of Co-Simulation, the next
-/// three of Model Exchange, the last of both).
+/// four of Model Exchange, the last of both). `InsideStep`: the importer has set the time and
+/// the states of its next step, and not completed it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Stage {
     Instantiated,
@@ -200,6 +201,7 @@ enum Stage {
     StepFailed,
     EventMode,
     ContinuousTime,
+    InsideStep,
     AfterEvent,
     Terminated,
 }
@@ -223,6 +225,7 @@ fn stages(ty: sys::fmi2Type) -> &'static [Stage] {
             InitializationMode,
             EventMode,
             ContinuousTime,
+            InsideStep,
             AfterEvent,
             Terminated,
         ]
@@ -261,9 +264,12 @@ fn set(f: &CFmu, values: &[(&str, f64)]) {
     }
 }
 
-/// `fmi2SetupExperiment`, the start values, `fmi2EnterInitializationMode`.
+/// `fmi2SetupExperiment` (the default relative tolerance of the FMUs with a solver, a stop
+/// time of 10 s: both are held in the state bytes' header), the start values,
+/// `fmi2EnterInitializationMode`.
 fn enter(f: &CFmu, p: &Plan) {
-    ok(f, f.setup(0.0), "fmi2SetupExperiment");
+    let s = f.setup_experiment(Some(1e-6), 0.0, Some(10.0));
+    ok(f, s, "fmi2SetupExperiment");
     set(f, p.start);
     ok(f, f.enter(), "fmi2EnterInitializationMode");
 }
@@ -333,19 +339,32 @@ fn step(f: &CFmu, p: &Plan, t: f64) -> f64 {
 const CONTINUE: usize = 12;
 
 /// Continues from `t` (stepComplete or continuousTimeMode): the first input of `later`
-/// changes, then the second; what the importer reads after every step.
+/// changes, then the second (in Model Exchange at an event, with its event iteration); what
+/// the importer reads after every step, and at the end the serialized state (which holds
+/// what the outputs do not show yet, such as the integrator's warm start).
 fn continuation(f: &CFmu, p: &Plan, t: f64) -> Vec<Vec<u64>> {
     let mut trace = vec![observe(f)];
     let mut t = t;
     for k in 0..CONTINUE {
         match k {
             0 => set(f, &p.later[..1]),
+            6 if f.fmu_type == ME => {
+                ok(f, f.enter_event_mode(), "fmi2EnterEventMode");
+                set(f, &p.later[1..]);
+                to_continuous_time(f);
+            }
             6 => set(f, &p.later[1..]),
             _ => {}
         }
         t = step(f, p, t);
         trace.push(observe(f));
     }
+    let (s, mut saved) = f.get_state();
+    ok(f, s, "fmi2GetFMUstate");
+    let (s, bytes) = f.serialize(saved);
+    ok(f, s, "fmi2SerializeFMUstate");
+    ok(f, f.free_state(&mut saved), "fmi2FreeFMUstate");
+    trace.push(bytes.into_iter().map(u64::from).collect());
     trace
 }
 
@@ -385,6 +404,19 @@ fn drive(f: &CFmu, p: &Plan, stage: Stage) -> f64 {
                 Status::Discard,
                 &["fmi2DoStep", p.discard.0, "outside its range"],
             );
+        }
+        Stage::InsideStep => {
+            let (s, x) = f.continuous_states();
+            ok(f, s, "fmi2GetContinuousStates");
+            let (s, dx) = f.derivatives();
+            ok(f, s, "fmi2GetDerivatives");
+            let x: Vec<f64> = x
+                .iter()
+                .zip(&dx)
+                .map(|(x, d)| x + 0.5 * p.h_me * d)
+                .collect();
+            ok(f, f.set_time(t + 0.5 * p.h_me), "fmi2SetTime");
+            ok(f, f.set_continuous_states(&x), "fmi2SetContinuousStates");
         }
         Stage::AfterEvent => {
             let (s, before) = f.event_indicators();
@@ -447,7 +479,17 @@ fn after(f: &CFmu, p: &Plan, stage: Stage, t: f64) -> Vec<Vec<u64>> {
                 (s, v),
                 (sys::fmi2Status_fmi2OK, sys::fmi2Status_fmi2Discard)
             );
-            vec![observe(f)]
+            let mut last = f64::NAN;
+            // SAFETY: live instance, a valid slot.
+            let s = unsafe {
+                (f.lib.fmi2GetRealStatus)(
+                    f.c,
+                    sys::fmi2StatusKind_fmi2LastSuccessfulTime,
+                    &mut last,
+                )
+            };
+            ok(f, st(s), "fmi2GetRealStatus(fmi2LastSuccessfulTime)");
+            vec![observe(f), bits(&[last])]
         }
         Stage::Terminated => vec![observe(f)],
         _ => continuation(f, p, t),
@@ -469,7 +511,7 @@ fn round_trip(ty: sys::fmi2Type) {
             let (s, bytes) = a.serialize(saved);
             ok(&a, s, "fmi2SerializeFMUstate");
             let without = after(&a, u.plan, stage, t);
-            if without.len() > 1 {
+            if without.len() > CONTINUE {
                 assert_ne!(
                     without[0], without[CONTINUE],
                     "{what}: the run does not move"
@@ -902,7 +944,7 @@ fn states_move_between_the_interface_types_where_both_have_the_state() {
                     let name = match stage {
                         Stage::Initialized | Stage::Transient | Stage::Ramp => "stepComplete",
                         Stage::StepFailed => "stepFailed",
-                        Stage::ContinuousTime => "continuousTimeMode",
+                        Stage::ContinuousTime | Stage::InsideStep => "continuousTimeMode",
                         _ => "eventMode",
                     };
                     let reason = format!(

@@ -228,6 +228,27 @@ impl CFmu {
         st(unsafe { (self.lib.fmi2SetupExperiment)(self.c, 0, 0.0, start, 0, 0.0) })
     }
 
+    /// `fmi2SetupExperiment` with a tolerance and a stop time where given.
+    pub fn setup_experiment(
+        &self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Status {
+        let flag = |x: Option<f64>| i32::from(x.is_some());
+        // SAFETY: live instance.
+        st(unsafe {
+            (self.lib.fmi2SetupExperiment)(
+                self.c,
+                flag(tolerance),
+                tolerance.unwrap_or(0.0),
+                start,
+                flag(stop),
+                stop.unwrap_or(0.0),
+            )
+        })
+    }
+
     /// `fmi2EnterInitializationMode`.
     pub fn enter(&self) -> Status {
         // SAFETY: live instance.
