@@ -4,17 +4,25 @@
 //!
 //! * The round trip is bit-exact: at every stage of a run the bytes deserialize, in the same
 //!   and in a fresh instance, into a state that serializes to the same bytes and continues
-//!   bit-identically to the run that never left. Co-Simulation stages: instantiated,
-//!   initializationMode, stepComplete after initialization, in the middle of a transient, on
-//!   an input ramp, after a discarded step, terminated; the continuation is `fmi2DoStep`s and
-//!   compares the Real outputs. Model Exchange stages: instantiated, initializationMode,
-//!   eventMode after initialization, continuousTimeMode in the middle of a transient (after
-//!   the importer's explicit Euler steps through `fmi2SetTime`, `fmi2SetContinuousStates`,
-//!   `fmi2CompletedIntegratorStep`), eventMode after an event iteration, terminated; the
-//!   continuation is the same Euler steps and compares states, derivatives, event
-//!   indicators and Real outputs. Every FMU reaches every stage: each has an input with a
-//!   declared bound that a ramp leaves within a step (the discarded step), and an importer
-//!   may enter eventMode without an event indicator (the NeedleValve has none).
+//!   bit-identically to the run that never left. Co-Simulation stages: instantiated (the
+//!   start values set), initializationMode, stepComplete after initialization, in the middle
+//!   of a transient, on an input ramp, after a discarded step, terminated; the continuation
+//!   is `fmi2DoStep`s and compares the Real outputs. Model Exchange stages: instantiated,
+//!   initializationMode, eventMode after initialization, continuousTimeMode in the middle of
+//!   a transient (after the importer's explicit Euler steps through `fmi2SetTime`,
+//!   `fmi2SetContinuousStates`, `fmi2CompletedIntegratorStep`), inside such a step (time and
+//!   states set, the step not completed; the importer then goes back to the last completed
+//!   point), eventMode after an event iteration, terminated; the continuation is the same
+//!   Euler steps with an event between them and compares states, derivatives, event
+//!   indicators and Real outputs. Both continuations end with the serialized state, which
+//!   holds what the outputs do not show yet (the integrator's warm start, the last accepted
+//!   point).
+//! * Every FMU reaches every stage: each has an input with a declared bound that a ramp
+//!   leaves within a step (the discarded step), and an importer may enter eventMode without
+//!   an event indicator. The NeedleValve has no event indicators and no integrator: its one
+//!   continuous state in Model Exchange is the volume passed, a quadrature, and its
+//!   integrator data in the payload are empty (so the edit "integrator data cut short" does
+//!   not apply to it).
 //! * Truncated, extended, bit-flipped (every bit of the header's fields and of a few payload
 //!   positions, plus random flips), empty, random and foreign bytes (another GUID, format
 //!   version, model identifier, payload layout, the genuine bytes of the other FMUs) are
@@ -265,12 +273,11 @@ fn set(f: &CFmu, values: &[(&str, f64)]) {
 }
 
 /// `fmi2SetupExperiment` (the default relative tolerance of the FMUs with a solver, a stop
-/// time of 10 s: both are held in the state bytes' header), the start values,
-/// `fmi2EnterInitializationMode`.
-fn enter(f: &CFmu, p: &Plan) {
+/// time of 10 s: both are held in the state bytes' header) and
+/// `fmi2EnterInitializationMode`, after the start values.
+fn enter(f: &CFmu) {
     let s = f.setup_experiment(Some(1e-6), 0.0, Some(10.0));
     ok(f, s, "fmi2SetupExperiment");
-    set(f, p.start);
     ok(f, f.enter(), "fmi2EnterInitializationMode");
 }
 
@@ -370,10 +377,11 @@ fn continuation(f: &CFmu, p: &Plan, t: f64) -> Vec<Vec<u64>> {
 
 /// Drives `f` to `stage`; returns the time.
 fn drive(f: &CFmu, p: &Plan, stage: Stage) -> f64 {
+    set(f, p.start);
     if stage == Stage::Instantiated {
         return 0.0;
     }
-    enter(f, p);
+    enter(f);
     if stage == Stage::InitializationMode {
         return 0.0;
     }
@@ -446,7 +454,7 @@ fn drive(f: &CFmu, p: &Plan, stage: Stage) -> f64 {
 fn after(f: &CFmu, p: &Plan, stage: Stage, t: f64) -> Vec<Vec<u64>> {
     match stage {
         Stage::Instantiated => {
-            enter(f, p);
+            enter(f);
             after(f, p, Stage::InitializationMode, t)
         }
         Stage::InitializationMode => {
@@ -734,7 +742,12 @@ fn corrupted(ty: sys::fmi2Type) {
                 r.refused(&format!("random edit {k}"), &x, "");
             }
         }
-        println!("{}: {} corrupted states refused", u.name(), r.cases);
+        println!(
+            "{} {}: {} corrupted states refused",
+            u.name(),
+            type_name(ty),
+            r.cases
+        );
         assert!(r.cases > 500);
         total += r.cases;
     }
