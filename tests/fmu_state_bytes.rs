@@ -49,7 +49,7 @@ mod reliability;
 use std::path::Path;
 use std::sync::OnceLock;
 
-use fmi2_build::ModelDescription;
+use fmi2_build::{ModelDescription, VarType};
 use fmi2_cs::Status;
 use fmi2_cs::sys;
 use fmi2_cs::testing::LoadedFmu;
@@ -303,21 +303,41 @@ fn iterate(f: &CFmu) {
     panic!("{}: the event iteration does not end", id(f.md));
 }
 
-/// What the importer reads, bit for bit: the Real outputs, and in Model Exchange the states,
-/// derivatives and event indicators.
+/// Every Real, Integer and Boolean variable, bit for bit.
+fn variables(f: &CFmu) -> Vec<u64> {
+    let of = |types: &[VarType]| -> Vec<u32> {
+        let all = f.md.variables.iter();
+        all.filter(|v| types.contains(&v.ty))
+            .map(|v| v.vr)
+            .collect()
+    };
+    let (s, reals) = f.get_real(&of(&[VarType::Real]));
+    ok(f, s, "fmi2GetReal");
+    let (s, integers) = f.get_integer(&of(&[VarType::Integer, VarType::Enumeration]));
+    ok(f, s, "fmi2GetInteger");
+    let (s, booleans) = f.get_boolean(&of(&[VarType::Boolean]));
+    ok(f, s, "fmi2GetBoolean");
+    let mut v = bits(&reals);
+    v.extend(integers.iter().chain(&booleans).map(|&i| i as u64));
+    v
+}
+
+/// What the importer can read, bit for bit: the variables, and in Model Exchange the states,
+/// derivatives, event indicators and nominals.
 fn observe(f: &CFmu) -> Vec<u64> {
-    let mut v = f.outputs();
+    let mut v = variables(f);
     if f.fmu_type == ME {
         for (what, (s, a)) in [
             ("fmi2GetContinuousStates", f.continuous_states()),
             ("fmi2GetDerivatives", f.derivatives()),
             ("fmi2GetEventIndicators", f.event_indicators()),
+            ("fmi2GetNominalsOfContinuousStates", f.nominals()),
         ] {
             ok(f, s, what);
-            v.extend(a);
+            v.extend(bits(&a));
         }
     }
-    bits(&v)
+    v
 }
 
 /// One step from `t`: `fmi2DoStep`, or in Model Exchange an explicit Euler step of the
@@ -347,7 +367,8 @@ const CONTINUE: usize = 12;
 
 /// Continues from `t` (stepComplete or continuousTimeMode): the first input of `later`
 /// changes, then the second (in Model Exchange at an event, with its event iteration); what
-/// the importer reads after every step, and at the end the serialized state (which holds
+/// the importer reads after every step (in Co-Simulation also the outputs' first
+/// derivatives), and at the end the serialized state (which holds
 /// what the outputs do not show yet, such as the integrator's warm start).
 fn continuation(f: &CFmu, p: &Plan, t: f64) -> Vec<Vec<u64>> {
     let mut trace = vec![observe(f)];
@@ -365,6 +386,11 @@ fn continuation(f: &CFmu, p: &Plan, t: f64) -> Vec<Vec<u64>> {
         }
         t = step(f, p, t);
         trace.push(observe(f));
+        if f.fmu_type == CS {
+            let (s, d) = f.output_derivatives(&f.output_vrs(), 1);
+            ok(f, s, "fmi2GetRealOutputDerivatives");
+            trace.push(bits(&d));
+        }
     }
     let (s, mut saved) = f.get_state();
     ok(f, s, "fmi2GetFMUstate");
@@ -520,10 +546,10 @@ fn round_trip(ty: sys::fmi2Type) {
             ok(&a, s, "fmi2SerializeFMUstate");
             let without = after(&a, u.plan, stage, t);
             if without.len() > CONTINUE {
-                assert_ne!(
-                    without[0], without[CONTINUE],
-                    "{what}: the run does not move"
-                );
+                // The observation after the last step (before the output derivatives in
+                // Co-Simulation, and the state bytes).
+                let last = without.len() - if ty == CS { 3 } else { 2 };
+                assert_ne!(without[0], without[last], "{what}: the run does not move");
             }
 
             // The same instance, from its own bytes.
@@ -577,7 +603,7 @@ struct Refusals {
     saved: sys::fmi2FMUstate,
     bytes: Vec<u8>,
     t: f64,
-    twin_outputs: Vec<u64>,
+    twin_reads: Vec<u64>,
     twin_continuation: Vec<Vec<u64>>,
     cases: usize,
 }
@@ -593,12 +619,12 @@ impl Refusals {
         ok(&a, s, "fmi2SerializeFMUstate");
         let twin = u.instance(ty);
         assert_eq!(drive(&twin, u.plan, stage), t);
-        let twin_outputs = bits(&twin.outputs());
+        let twin_reads = observe(&twin);
         let twin_continuation = continuation(&twin, u.plan, t);
         // The comparisons can fail: the twin's outputs move in its first step.
         assert_ne!(
-            bits(&twin.outputs()),
-            twin_outputs,
+            observe(&twin),
+            twin_reads,
             "{}: the outputs do not move",
             u.name()
         );
@@ -608,7 +634,7 @@ impl Refusals {
             saved,
             bytes,
             t,
-            twin_outputs,
+            twin_reads,
             twin_continuation,
             cases: 0,
         }
@@ -637,8 +663,8 @@ impl Refusals {
         self.a.take_log();
         // Unchanged: the outputs now, and after restoring the saved state every step.
         assert!(
-            bits(&self.a.outputs()) == self.twin_outputs,
-            "{what}: the outputs differ from the untouched twin's"
+            observe(&self.a) == self.twin_reads,
+            "{what}: what the instance reads differs from the untouched twin's"
         );
         let (s, again) = self.a.serialize(self.saved);
         assert_eq!(
@@ -933,7 +959,7 @@ fn model_exchange_random_and_foreign_bytes_are_refused_and_change_nothing() {
 
 /// A state serialized by an instance of one type, deserialized by one of the other: taken in
 /// instantiated or initializationMode it continues there exactly as that type's own run
-/// from the same stage, taken in terminated it reads the same outputs; taken in a state the
+/// from the same stage, taken in terminated it reads the same variables; taken in a state the
 /// other type does not have it is refused and changes nothing.
 #[test]
 fn states_move_between_the_interface_types_where_both_have_the_state() {
@@ -974,8 +1000,8 @@ fn states_move_between_the_interface_types_where_both_have_the_state() {
                 ok(&b, b.set_state(back), &format!("{what}: fmi2SetFMUstate"));
                 if stage == Stage::Terminated {
                     assert!(
-                        bits(&b.outputs()) == bits(&a.outputs()),
-                        "{what}: the outputs differ"
+                        variables(&b) == variables(&a),
+                        "{what}: the variables differ"
                     );
                 } else {
                     let own = u.instance(to);

@@ -312,10 +312,37 @@ impl CFmu {
         (st(s), values)
     }
 
+    /// `fmi2GetBoolean`.
+    pub fn get_boolean(&self, vrs: &[u32]) -> (Status, Vec<i32>) {
+        let mut values = vec![0; vrs.len()];
+        // SAFETY: live instance, arrays of the given length.
+        let s = unsafe {
+            (self.lib.fmi2GetBoolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+        };
+        (st(s), values)
+    }
+
     /// `fmi2SetRealInputDerivatives` of one input.
     pub fn set_input_derivative(&self, vr: u32, order: i32, value: f64) -> Status {
         // SAFETY: live instance, one-element arrays.
         st(unsafe { (self.lib.fmi2SetRealInputDerivatives)(self.c, &vr, 1, &order, &value) })
+    }
+
+    /// `fmi2GetRealOutputDerivatives` of order `order` of `vrs`.
+    pub fn output_derivatives(&self, vrs: &[u32], order: i32) -> (Status, Vec<f64>) {
+        let orders = vec![order; vrs.len()];
+        let mut values = vec![f64::NAN; vrs.len()];
+        // SAFETY: live instance, arrays of the given length.
+        let s = unsafe {
+            (self.lib.fmi2GetRealOutputDerivatives)(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                orders.as_ptr(),
+                values.as_mut_ptr(),
+            )
+        };
+        (st(s), values)
     }
 
     /// `fmi2GetFMUstate` into a new state.
@@ -368,16 +395,18 @@ impl CFmu {
         (r, s)
     }
 
-    /// All Real outputs; panics unless `fmi2GetReal` returns OK.
-    pub fn outputs(&self) -> Vec<f64> {
-        let vrs: Vec<u32> = self
-            .md
-            .variables
-            .iter()
+    /// Value references of the Real outputs of the instance's description.
+    pub fn output_vrs(&self) -> Vec<u32> {
+        let outputs = self.md.variables.iter();
+        outputs
             .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
             .map(|v| v.vr)
-            .collect();
-        let (s, v) = self.get_real(&vrs);
+            .collect()
+    }
+
+    /// All Real outputs; panics unless `fmi2GetReal` returns OK.
+    pub fn outputs(&self) -> Vec<f64> {
+        let (s, v) = self.get_real(&self.output_vrs());
         assert_eq!(
             s,
             Status::Ok,
@@ -441,6 +470,12 @@ impl CFmu {
     pub fn event_indicators(&self) -> (Status, Vec<f64>) {
         let n = self.md.number_of_event_indicators;
         self.array(self.lib.fmi2GetEventIndicators, n)
+    }
+
+    /// `fmi2GetNominalsOfContinuousStates` of all the description's states.
+    pub fn nominals(&self) -> (Status, Vec<f64>) {
+        let n = self.md.states().len();
+        self.array(self.lib.fmi2GetNominalsOfContinuousStates, n)
     }
 
     /// `fmi2CompletedIntegratorStep(noSetFMUStatePriorToCurrentPoint = false)`: the status,
