@@ -3,20 +3,22 @@
 //! interface types. One suite, run on every FMU of [`PLANS`]:
 //!
 //! * The round trip is bit-exact: at every stage of a run the bytes deserialize, in the same
-//!   and in a fresh instance, into a state that serializes to the same bytes and continues
-//!   bit-identically to the run that never left. Co-Simulation stages: instantiated (the
-//!   start values set), initializationMode, stepComplete after initialization, in the middle
-//!   of a transient, on an input ramp, after a discarded step, terminated; the continuation
-//!   is `fmi2DoStep`s and compares the Real outputs. Model Exchange stages: instantiated,
-//!   initializationMode, eventMode after initialization, continuousTimeMode in the middle of
-//!   a transient (after the importer's explicit Euler steps through `fmi2SetTime`,
-//!   `fmi2SetContinuousStates`, `fmi2CompletedIntegratorStep`), inside such a step (time and
-//!   states set, the step not completed; the importer then goes back to the last completed
-//!   point), eventMode after an event iteration, terminated; the continuation is the same
-//!   Euler steps with an event between them and compares states, derivatives, event
-//!   indicators and Real outputs. Both continuations end with the serialized state, which
-//!   holds what the outputs do not show yet (the integrator's warm start, the last accepted
-//!   point).
+//!   instance (also after `fmi2Terminate`), in a fresh one and into an existing state, into
+//!   a state that serializes to the same bytes and continues bit-identically to the run that
+//!   never left. Co-Simulation stages: instantiated (the start values set),
+//!   initializationMode, stepComplete after initialization, in the middle of a transient, on
+//!   an input ramp, after a discarded step, terminated; the continuation is `fmi2DoStep`s.
+//!   Model Exchange stages: instantiated, initializationMode, eventMode after
+//!   initialization, continuousTimeMode in the middle of a transient (after the importer's
+//!   explicit Euler steps through `fmi2SetTime`, `fmi2SetContinuousStates`,
+//!   `fmi2CompletedIntegratorStep`), inside such a step (time and states set, the step not
+//!   completed; the importer then goes back to the last completed point), eventMode at an
+//!   event before its iteration and after it, terminated; the continuation is the same
+//!   Euler steps with an event between them. After every step every variable is compared,
+//!   in Co-Simulation also the outputs' derivatives, in Model Exchange also the states,
+//!   derivatives, event indicators and nominals; at the end the serialized state, which
+//!   holds what the variables do not show yet (the integrator's warm start, the last
+//!   accepted point).
 //! * Every FMU reaches every stage: each has an input with a declared bound that a ramp
 //!   leaves within a step (the discarded step), and an importer may enter eventMode without
 //!   an event indicator. The NeedleValve has no event indicators and no integrator: its one
@@ -27,8 +29,11 @@
 //!   positions, plus random flips), empty, random and foreign bytes (another GUID, format
 //!   version, model identifier, payload layout, the genuine bytes of the other FMUs) are
 //!   refused with `fmi2Error` and a log naming the reason, and leave the instance unchanged:
-//!   its outputs equal those of an untouched twin, the target `*FMUstate` is unchanged, and
-//!   after restoring it the following steps are bit-identical to the twin's.
+//!   what it reads equals what an untouched twin reads, the target `*FMUstate` is unchanged,
+//!   and after restoring it the following steps are bit-identical to the twin's.
+//! * The comparisons can fail: the bytes of the stages of a run differ (but for an event
+//!   iteration in which no indicator fired), every continuation moves, and what the twin
+//!   reads changes in its first step.
 //! * Between the interface types (crates/fmi2-cs/DESIGN.md, "FMU states"): a state taken in
 //!   instantiated, initializationMode or terminated restores into an instance of the other
 //!   type and continues there as that type's own run; a state taken in a state the other
@@ -197,8 +202,9 @@ fn subjects() -> &'static [Subject] {
 }
 
 /// A stage of a run at which the state is saved (the first six of Co-Simulation, the next
-/// four of Model Exchange, the last of both). `InsideStep`: the importer has set the time and
-/// the states of its next step, and not completed it.
+/// five of Model Exchange, the last of both). `InsideStep`: the importer has set the time and
+/// the states of its next step, and not completed it. `AtEvent`: in eventMode at an event,
+/// before its iteration; `AfterEvent`: after it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Stage {
     Instantiated,
@@ -210,6 +216,7 @@ enum Stage {
     EventMode,
     ContinuousTime,
     InsideStep,
+    AtEvent,
     AfterEvent,
     Terminated,
 }
@@ -234,6 +241,7 @@ fn stages(ty: sys::fmi2Type) -> &'static [Stage] {
             EventMode,
             ContinuousTime,
             InsideStep,
+            AtEvent,
             AfterEvent,
             Terminated,
         ]
@@ -452,7 +460,7 @@ fn drive(f: &CFmu, p: &Plan, stage: Stage) -> f64 {
             ok(f, f.set_time(t + 0.5 * p.h_me), "fmi2SetTime");
             ok(f, f.set_continuous_states(&x), "fmi2SetContinuousStates");
         }
-        Stage::AfterEvent => {
+        Stage::AtEvent | Stage::AfterEvent => {
             let (s, before) = f.event_indicators();
             ok(f, s, "fmi2GetEventIndicators");
             set(f, p.event.0);
@@ -465,7 +473,9 @@ fn drive(f: &CFmu, p: &Plan, stage: Stage) -> f64 {
                 .count();
             assert_eq!(fired, p.event.1, "{}: indicators fired", id(f.md));
             ok(f, f.enter_event_mode(), "fmi2EnterEventMode");
-            iterate(f);
+            if stage == Stage::AfterEvent {
+                iterate(f);
+            }
         }
         Stage::Terminated => ok(f, f.terminate(), "fmi2Terminate"),
         _ => {}
@@ -492,7 +502,7 @@ fn after(f: &CFmu, p: &Plan, stage: Stage, t: f64) -> Vec<Vec<u64>> {
             };
             after(f, p, next, t)
         }
-        Stage::EventMode => {
+        Stage::EventMode | Stage::AtEvent => {
             to_continuous_time(f);
             continuation(f, p, t)
         }
@@ -534,6 +544,7 @@ fn after(f: &CFmu, p: &Plan, stage: Stage, t: f64) -> Vec<Vec<u64>> {
 /// fresh one. The bytes of the stages differ, and each continuation moves, so that the
 /// comparisons compare something.
 fn round_trip(ty: sys::fmi2Type) {
+    let mut n = 0;
     for u in subjects() {
         let mut seen: Vec<(Stage, Vec<u8>)> = Vec::new();
         for &stage in stages(ty) {
@@ -565,6 +576,15 @@ fn round_trip(ty: sys::fmi2Type) {
                 after(&a, u.plan, stage, t) == without,
                 "{what}: restored run differs (same instance)"
             );
+            // The same instance once more, after fmi2Terminate.
+            if stage != Stage::Terminated {
+                ok(&a, a.terminate(), "fmi2Terminate");
+            }
+            ok(&a, a.set_state(back), "fmi2SetFMUstate in terminated");
+            assert!(
+                after(&a, u.plan, stage, t) == without,
+                "{what}: restored run differs (same instance, terminated)"
+            );
 
             // A fresh instance, as after reading the bytes from a file in another process.
             let b = u.instance(ty);
@@ -577,12 +597,28 @@ fn round_trip(ty: sys::fmi2Type) {
             );
             a.assert_no_violations();
             b.assert_no_violations();
-            if let Some((other, _)) = seen.iter().find(|(_, b)| *b == bytes) {
+            // An event iteration with no indicator fired changes nothing.
+            let same_as = seen.iter().find(|(_, b)| *b == bytes).map(|(s, _)| *s);
+            let nothing_fired = u.plan.event.1 == 0 && stage == Stage::AfterEvent;
+            if let Some(other) = same_as.filter(|&s| !(nothing_fired && s == Stage::AtEvent)) {
                 panic!("{what}: the same bytes as at {other:?}");
             }
+            // Into the existing state: it becomes that of the bytes (here of the stage
+            // before).
+            if let Some((other, earlier)) = seen.last() {
+                let mut slot = saved;
+                ok(&a, a.deserialize_into(earlier, &mut slot), "into a state");
+                assert_eq!(
+                    a.serialize(slot).1,
+                    *earlier,
+                    "{what}: the bytes of {other:?} deserialized into its state"
+                );
+            }
             seen.push((stage, bytes));
+            n += 1;
         }
     }
+    println!("{n} stages round-tripped ({})", type_name(ty));
 }
 
 #[test]
