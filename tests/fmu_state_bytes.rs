@@ -1148,3 +1148,4 @@ fn write_fuzz_seeds() {
     }
     std::fs::write(root.join("state_bytes.dict"), dict).expect("write dict");
 }
+
