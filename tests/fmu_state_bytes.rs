@@ -76,10 +76,11 @@ struct Plan {
     kick: &'static [(&'static str, f64)],
     /// Set in the continuation: the first before its first step, the second before its 7th.
     later: [(&'static str, f64); 2],
-    /// `fmi2SetRealInputDerivatives` of the ramp stage: input, order, value.
+    /// `fmi2SetRealInputDerivatives` of the ramp stage: input, order, value (the input's unit
+    /// per s^order).
     ramp: &'static [(&'static str, i32, f64)],
-    /// A first derivative of an input that takes it outside its declared range within 1 s:
-    /// a step of 1 s is discarded.
+    /// A first derivative of an input (its unit per s) that takes it outside its declared
+    /// range within 1 s: a step of 1 s is discarded.
     discard: (&'static str, f64),
     /// Set in continuousTimeMode before `fmi2EnterEventMode` (Model Exchange), and how many
     /// event indicators change sign with it.
@@ -164,7 +165,9 @@ impl Subject {
 
 /// The FMUs of [`PLANS`]: the valve's library as the other tests load it (`tests/common`), the
 /// rig FMUs' libraries as their own tests find them (`fmus/common/fmu_checks.rs`: next to
-/// this test binary, or built if missing; `cargo run --release -p fmu-pack` builds them).
+/// this test binary, built if missing). A library built before a change of its crate is
+/// used as it is: `cargo test --workspace` and `cargo run --release -p fmu-pack` rebuild
+/// them.
 fn subjects() -> &'static [Subject] {
     static SUBJECTS: OnceLock<Vec<Subject>> = OnceLock::new();
     SUBJECTS.get_or_init(|| {
@@ -201,8 +204,9 @@ fn subjects() -> &'static [Subject] {
     })
 }
 
-/// A stage of a run at which the state is saved (the first six of Co-Simulation, the next
-/// five of Model Exchange, the last of both). `InsideStep`: the importer has set the time and
+/// A stage of a run at which the state is saved: the first two and the last of both types,
+/// `Initialized` to `StepFailed` of Co-Simulation, `EventMode` to `AfterEvent` of Model
+/// Exchange. `InsideStep`: the importer has set the time and
 /// the states of its next step, and not completed it. `AtEvent`: in eventMode at an event,
 /// before its iteration; `AfterEvent`: after it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -274,6 +278,7 @@ fn vr(f: &CFmu, name: &str) -> u32 {
         .vr
 }
 
+/// `fmi2SetReal` of each (name, value).
 fn set(f: &CFmu, values: &[(&str, f64)]) {
     for (name, x) in values {
         ok(f, f.set_real(&[vr(f, name)], &[*x]), name);
@@ -355,19 +360,22 @@ fn step(f: &CFmu, p: &Plan, t: f64) -> f64 {
         ok(f, f.do_step(t, p.h_cs), &format!("fmi2DoStep at {t}"));
         return t + p.h_cs;
     }
+    euler(f, t, p.h_me);
+    let s = f.completed_integrator_step().0;
+    ok(f, s, "fmi2CompletedIntegratorStep");
+    t + p.h_me
+}
+
+/// The importer's explicit Euler step of `h` s from `t`, not yet completed: the time and the
+/// states along the derivatives set.
+fn euler(f: &CFmu, t: f64, h: f64) {
     let (s, x) = f.continuous_states();
     ok(f, s, "fmi2GetContinuousStates");
     let (s, dx) = f.derivatives();
     ok(f, s, "fmi2GetDerivatives");
-    let x: Vec<f64> = x.iter().zip(&dx).map(|(x, d)| x + p.h_me * d).collect();
-    ok(f, f.set_time(t + p.h_me), "fmi2SetTime");
+    let x: Vec<f64> = x.iter().zip(&dx).map(|(x, d)| x + h * d).collect();
+    ok(f, f.set_time(t + h), "fmi2SetTime");
     ok(f, f.set_continuous_states(&x), "fmi2SetContinuousStates");
-    ok(
-        f,
-        f.completed_integrator_step().0,
-        "fmi2CompletedIntegratorStep",
-    );
-    t + p.h_me
 }
 
 /// Steps of a continuation.
@@ -376,8 +384,8 @@ const CONTINUE: usize = 12;
 /// Continues from `t` (stepComplete or continuousTimeMode): the first input of `later`
 /// changes, then the second (in Model Exchange at an event, with its event iteration); what
 /// the importer reads after every step (in Co-Simulation also the outputs' first
-/// derivatives), and at the end the serialized state (which holds
-/// what the outputs do not show yet, such as the integrator's warm start).
+/// derivatives), and at the end the serialized state (which holds what the variables do not
+/// show yet, such as the integrator's warm start).
 fn continuation(f: &CFmu, p: &Plan, t: f64) -> Vec<Vec<u64>> {
     let mut trace = vec![observe(f)];
     let mut t = t;
@@ -447,19 +455,7 @@ fn drive(f: &CFmu, p: &Plan, stage: Stage) -> f64 {
                 &["fmi2DoStep", p.discard.0, "outside its range"],
             );
         }
-        Stage::InsideStep => {
-            let (s, x) = f.continuous_states();
-            ok(f, s, "fmi2GetContinuousStates");
-            let (s, dx) = f.derivatives();
-            ok(f, s, "fmi2GetDerivatives");
-            let x: Vec<f64> = x
-                .iter()
-                .zip(&dx)
-                .map(|(x, d)| x + 0.5 * p.h_me * d)
-                .collect();
-            ok(f, f.set_time(t + 0.5 * p.h_me), "fmi2SetTime");
-            ok(f, f.set_continuous_states(&x), "fmi2SetContinuousStates");
-        }
+        Stage::InsideStep => euler(f, t, 0.5 * p.h_me),
         Stage::AtEvent | Stage::AfterEvent => {
             let (s, before) = f.event_indicators();
             ok(f, s, "fmi2GetEventIndicators");
@@ -1148,4 +1144,3 @@ fn write_fuzz_seeds() {
     }
     std::fs::write(root.join("state_bytes.dict"), dict).expect("write dict");
 }
-
