@@ -70,7 +70,7 @@ const ME: sys::fmi2Type = sys::fmi2Type_fmi2ModelExchange;
 struct Plan {
     /// Cargo package: the top-level crate or a directory under `fmus/`.
     package: &'static str,
-    /// Set before initialization.
+    /// Set before initialization: a parameter away from its default and inputs.
     start: &'static [(&'static str, f64)],
     /// Set after initialization: the input step that starts the transient.
     kick: &'static [(&'static str, f64)],
@@ -95,7 +95,7 @@ struct Plan {
 const PLANS: [Plan; 4] = [
     Plan {
         package: "pc-flow-control-valve",
-        start: &[("p_u", P_U0)],
+        start: &[("damper.delta_t", 30e-6), ("p_u", P_U0)],
         kick: &[("p_u", 14.1e6)],
         later: [("p_u", 4.1e6), ("h_c", 3.5e-3)],
         ramp: &[("p_d", 1, 2e9), ("h_c", 2, -10.0)],
@@ -108,7 +108,7 @@ const PLANS: [Plan; 4] = [
     },
     Plan {
         package: "piston-pump",
-        start: &[("p", 10e6)],
+        start: &[("rated.eta_v", 0.9), ("p", 10e6)],
         kick: &[("p", 14e6)],
         later: [("p", 12e6), ("n", 100.0)],
         ramp: &[("p", 1, 1e9), ("n", 2, -1e4)],
@@ -120,7 +120,7 @@ const PLANS: [Plan; 4] = [
     },
     Plan {
         package: "accumulator",
-        start: &[("q_in", 3e-4), ("q_out1", 1e-4)],
+        start: &[("gas.p_pre", 1e6), ("q_in", 3e-4), ("q_out1", 1e-4)],
         kick: &[("q_in", 4e-4)],
         later: [("q_out1", 2e-4), ("q_out2", 0.5e-4)],
         ramp: &[("q_in", 1, 1e-2), ("q_out2", 2, 1.0)],
@@ -132,7 +132,7 @@ const PLANS: [Plan; 4] = [
     },
     Plan {
         package: "needle-valve",
-        start: &[("p_u", 2e6), ("opening", 0.3)],
+        start: &[("orifice.c_d", 0.65), ("p_u", 2e6), ("opening", 0.3)],
         kick: &[("p_u", 4e6)],
         later: [("p_d", 1.5e6), ("opening", 0.6)],
         ramp: &[("p_u", 1, 1e9), ("opening", 2, -100.0)],
