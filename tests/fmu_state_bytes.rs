@@ -605,6 +605,10 @@ fn round_trip(ty: sys::fmi2Type) {
                 let mut slot = saved;
                 ok(&a, a.deserialize_into(earlier, &mut slot), "into a state");
                 assert_eq!(
+                    slot, saved,
+                    "{what}: the state was not overwritten in place"
+                );
+                assert_eq!(
                     a.serialize(slot).1,
                     *earlier,
                     "{what}: the bytes of {other:?} deserialized into its state"
