@@ -29,10 +29,13 @@
 //! Decoding refuses, with a message, anything but exactly this: bytes that are empty or
 //! truncated, bytes after the checksum, a wrong magic, another format version, a checksum that
 //! does not match (any flipped bit), another model identifier or GUID, an unknown state code
-//! or status, unknown flag bits, a non-finite time. Only then is the model payload handed to
+//! or status, unknown flag bits, a non-finite time, and a clock that no instance has: a stop
+//! time or tolerance given but not defined, a tolerance that is not positive, a stop time
+//! before the start time, a time before the last successful time (by more than the time
+//! tolerance of `fmi2SetTime`). Only then is the model payload handed to
 //! [`Fmi2Model::deserialize_state`].
 
-use crate::instance::{Clock, FmuState};
+use crate::instance::{Clock, FmuState, time_tolerance};
 use crate::machine::MachineState;
 use crate::model::Fmi2Model;
 use crate::status::Status;
@@ -286,6 +289,27 @@ pub(crate) fn decode<M: Fmi2Model>(current: &M, bytes: &[u8]) -> Result<FmuState
         if !x.is_finite() {
             return Err(format!("{name} = {x} is not finite"));
         }
+    }
+    // The clock of an instance, as `fmi2SetupExperiment`, `fmi2DoStep` and `fmi2SetTime`
+    // keep it (an undefined stop time or tolerance is written as 0).
+    if flags & FLAG_TOLERANCE == 0 && tolerance.to_bits() != 0 {
+        return Err(format!("tolerance = {tolerance} given, but none defined"));
+    }
+    if flags & FLAG_TOLERANCE != 0 && tolerance <= 0.0 {
+        return Err(format!("tolerance = {tolerance} is not positive"));
+    }
+    if flags & FLAG_STOP == 0 && stop_time.to_bits() != 0 {
+        return Err(format!("stop time = {stop_time} given, but none defined"));
+    }
+    if flags & FLAG_STOP != 0 && stop_time < start_time {
+        return Err(format!(
+            "stop time = {stop_time} lies before the start time = {start_time}"
+        ));
+    }
+    if time < last_successful_time - time_tolerance(last_successful_time) {
+        return Err(format!(
+            "time = {time} lies before the last successful time = {last_successful_time}"
+        ));
     }
     let payload = &bytes[header_end..bytes.len() - 4];
     let model = current
