@@ -898,6 +898,49 @@ fn foreign(ty: sys::fmi2Type) {
             x[l.time..l.time + 8].copy_from_slice(&f64::NAN.to_bits().to_le_bytes())
         });
         r.refused("NaN time", &nan_time, "time = NaN is not finite");
+        // A clock that no instance has (the runs define a tolerance and a stop time).
+        let clock = |at: usize, x: f64| {
+            crc_fixed(&|b: &mut Vec<u8>| {
+                b[l.time + at..l.time + at + 8].copy_from_slice(&x.to_bits().to_le_bytes())
+            })
+        };
+        let t = f64::from_bits(u64::from_le_bytes(
+            b[l.time..l.time + 8].try_into().expect("8 bytes"),
+        ));
+        assert!(
+            t > 0.0 && b[l.flags] == 7,
+            "a run with a tolerance and a stop time"
+        );
+        for (what, bad, reason) in [
+            (
+                "time before the last successful time",
+                clock(8, t + 1.0),
+                "lies before the last successful time",
+            ),
+            (
+                "stop time before the start time",
+                clock(24, -1.0),
+                "lies before the start time",
+            ),
+            (
+                "tolerance zero",
+                clock(32, 0.0),
+                "tolerance = 0 is not positive",
+            ),
+            ("tolerance negative", clock(32, -1e-6), "is not positive"),
+            (
+                "stop time given, none defined",
+                crc_fixed(&|b| b[l.flags] &= !2),
+                "stop time = 10 given, but none defined",
+            ),
+            (
+                "tolerance given, none defined",
+                crc_fixed(&|b| b[l.flags] &= !4),
+                "given, but none defined",
+            ),
+        ] {
+            r.refused(what, &bad, reason);
+        }
 
         // The genuine bytes of the other FMUs, and their payloads in this FMU's header.
         for v in subjects().iter().filter(|v| v.name() != u.name()) {
