@@ -2,7 +2,8 @@
 //! `dlopen`, all 44 functions resolved ([`fmi2_cs::testing::LoadedFmu`], found and loaded by
 //! the shared `tests/common`), an instance wrapper that logs into a [`Recorder`] and can be
 //! instantiated with any arguments, and variables looked up in the model description
-//! (through `fmi2_build`, never a hand-made list).
+//! (through `fmi2_build`, never a hand-made list). [`CFmu::of`] makes an instance of any
+//! other loaded FMU library, of either interface type, with the Model Exchange calls too.
 
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
@@ -224,8 +225,7 @@ impl CFmu {
 
     /// `fmi2SetupExperiment(no tolerance, start, no stop time)`.
     pub fn setup(&self, start: f64) -> Status {
-        // SAFETY: live instance.
-        st(unsafe { (self.lib.fmi2SetupExperiment)(self.c, 0, 0.0, start, 0, 0.0) })
+        self.setup_experiment(None, start, None)
     }
 
     /// `fmi2SetupExperiment` with a tolerance and a stop time where given.
