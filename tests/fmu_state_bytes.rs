@@ -45,20 +45,15 @@
 //!   `tests/fmu.rs`).
 
 mod common;
-#[allow(unused_macros)]
-#[path = "../fmus/common/fmu_checks.rs"]
-mod fmu_checks;
 #[path = "common/reliability/mod.rs"]
 mod reliability;
 
-use std::path::Path;
 use std::sync::OnceLock;
 
 use fmi2_build::{ModelDescription, VarType};
 use fmi2_cs::Status;
 use fmi2_cs::sys;
-use fmi2_cs::testing::LoadedFmu;
-use reliability::c_fmu::{CFmu, bits, st};
+use reliability::c_fmu::{self as c, CFmu, InstantiateArgs, bits, lib, md, st};
 use reliability::prng::Rng;
 use reliability::reference::P_U0;
 use reliability::state_bytes_check::{self as sbc, Layout, fix_crc, with_payload};
@@ -144,61 +139,49 @@ const PLANS: [Plan; 4] = [
     },
 ];
 
-/// One FMU under test: its library, loaded once per test process, and its plan.
+/// One FMU under test: its library and description, and its plan.
 struct Subject {
-    lib: &'static LoadedFmu,
-    md: &'static ModelDescription,
+    fmu: &'static c::Fmu,
     plan: &'static Plan,
 }
 
 impl Subject {
-    /// A new instance of type `ty`.
+    /// Makes this FMU the one of the thread's calls ([`c::use_fmu`]).
+    fn select(&self) {
+        c::use_fmu(self.fmu);
+    }
+
+    /// A new instance of type `ty` (and this FMU the thread's).
     fn instance(&self, ty: sys::fmi2Type) -> CFmu {
-        CFmu::of(self.lib, self.md, ty)
+        self.select();
+        let args = InstantiateArgs {
+            fmu_type: ty,
+            ..InstantiateArgs::default()
+        };
+        CFmu::instantiate(&args).unwrap_or_else(|log| panic!("fmi2Instantiate: {log:?}"))
     }
 
     /// The model identifier.
     fn name(&self) -> &'static str {
-        id(self.md)
+        id(self.fmu.md)
     }
 }
 
-/// The FMUs of [`PLANS`]: the valve's library as the other tests load it (`tests/common`), the
-/// rig FMUs' libraries as their own tests find them (`fmus/common/fmu_checks.rs`: next to
-/// this test binary, built if missing). A library built before a change of its crate is
-/// used as it is: `cargo test --workspace` and `cargo run --release -p fmu-pack` rebuild
-/// them.
+/// The FMUs of [`PLANS`], their libraries loaded once per test process
+/// (`tests/common/reliability/c_fmu.rs`: the rig FMUs' built first, so never older than their
+/// sources).
 fn subjects() -> &'static [Subject] {
     static SUBJECTS: OnceLock<Vec<Subject>> = OnceLock::new();
     SUBJECTS.get_or_init(|| {
         PLANS
             .iter()
-            .map(|plan| {
-                if plan.package == env!("CARGO_PKG_NAME") {
-                    return Subject {
-                        lib: common::fmu(),
-                        md: common::model_description(),
-                        plan,
-                    };
-                }
-                let dir = format!("{}/fmus/{}", env!("CARGO_MANIFEST_DIR"), plan.package);
-                let dir: &'static str = Box::leak(dir.into_boxed_str());
-                let path = fmu_checks::Subject {
-                    package: plan.package,
-                    manifest_dir: dir,
-                    guid: "",
-                    variables: &[],
-                }
-                .library();
-                let lib =
-                    LoadedFmu::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-                let md = fmi2_build::load(&Path::new(dir).join("modelDescription.xml"))
-                    .unwrap_or_else(|e| panic!("{dir}: {e}"));
-                Subject {
-                    lib: Box::leak(Box::new(lib)),
-                    md: Box::leak(Box::new(md)),
-                    plan,
-                }
+            .map(|plan| Subject {
+                fmu: if plan.package == env!("CARGO_PKG_NAME") {
+                    c::valve_fmu()
+                } else {
+                    c::rig_fmu(plan.package)
+                },
+                plan,
             })
             .collect()
     })
@@ -268,13 +251,13 @@ fn id(md: &ModelDescription) -> &str {
 
 /// Panics with the log unless `s` is OK.
 fn ok(f: &CFmu, s: Status, what: &str) {
-    assert_eq!(s, Status::Ok, "{}: {what}: {:?}", id(f.md), f.take_log());
+    assert_eq!(s, Status::Ok, "{}: {what}: {:?}", id(md()), f.take_log());
 }
 
 /// Value reference of `name` in the instance's description.
-fn vr(f: &CFmu, name: &str) -> u32 {
-    f.md.variable(name)
-        .unwrap_or_else(|| panic!("{}: no variable {name}", id(f.md)))
+fn vr(_f: &CFmu, name: &str) -> u32 {
+    md().variable(name)
+        .unwrap_or_else(|| panic!("{}: no variable {name}", id(md())))
         .vr
 }
 
@@ -297,11 +280,7 @@ fn enter(f: &CFmu) {
 /// From eventMode: the event iteration, then continuousTimeMode.
 fn to_continuous_time(f: &CFmu) {
     iterate(f);
-    ok(
-        f,
-        f.enter_continuous_time_mode(),
-        "fmi2EnterContinuousTimeMode",
-    );
+    ok(f, f.enter_ct(), "fmi2EnterContinuousTimeMode");
 }
 
 /// `fmi2NewDiscreteStates` until no new discrete states are needed.
@@ -313,13 +292,13 @@ fn iterate(f: &CFmu) {
             return;
         }
     }
-    panic!("{}: the event iteration does not end", id(f.md));
+    panic!("{}: the event iteration does not end", id(md()));
 }
 
 /// Every Real, Integer and Boolean variable, bit for bit.
 fn variables(f: &CFmu) -> Vec<u64> {
     let of = |types: &[VarType]| -> Vec<u32> {
-        let all = f.md.variables.iter();
+        let all = md().variables.iter();
         all.filter(|v| types.contains(&v.ty))
             .map(|v| v.vr)
             .collect()
@@ -341,9 +320,9 @@ fn observe(f: &CFmu) -> Vec<u64> {
     let mut v = variables(f);
     if f.fmu_type == ME {
         for (what, (s, a)) in [
-            ("fmi2GetContinuousStates", f.continuous_states()),
-            ("fmi2GetDerivatives", f.derivatives()),
-            ("fmi2GetEventIndicators", f.event_indicators()),
+            ("fmi2GetContinuousStates", f.get_x()),
+            ("fmi2GetDerivatives", f.get_dx()),
+            ("fmi2GetEventIndicators", f.get_z()),
             ("fmi2GetNominalsOfContinuousStates", f.nominals()),
         ] {
             ok(f, s, what);
@@ -361,7 +340,7 @@ fn step(f: &CFmu, p: &Plan, t: f64) -> f64 {
         return t + p.h_cs;
     }
     euler(f, t, p.h_me);
-    let s = f.completed_integrator_step().0;
+    let s = f.completed().0;
     ok(f, s, "fmi2CompletedIntegratorStep");
     t + p.h_me
 }
@@ -369,13 +348,13 @@ fn step(f: &CFmu, p: &Plan, t: f64) -> f64 {
 /// The importer's explicit Euler step of `h` s from `t`, not yet completed: the time and the
 /// states along the derivatives set.
 fn euler(f: &CFmu, t: f64, h: f64) {
-    let (s, x) = f.continuous_states();
+    let (s, x) = f.get_x();
     ok(f, s, "fmi2GetContinuousStates");
-    let (s, dx) = f.derivatives();
+    let (s, dx) = f.get_dx();
     ok(f, s, "fmi2GetDerivatives");
     let x: Vec<f64> = x.iter().zip(&dx).map(|(x, d)| x + h * d).collect();
     ok(f, f.set_time(t + h), "fmi2SetTime");
-    ok(f, f.set_continuous_states(&x), "fmi2SetContinuousStates");
+    ok(f, f.set_x(&x), "fmi2SetContinuousStates");
 }
 
 /// Steps of a continuation.
@@ -393,7 +372,7 @@ fn continuation(f: &CFmu, p: &Plan, t: f64) -> Vec<Vec<u64>> {
         match k {
             0 => set(f, &p.later[..1]),
             6 if f.fmu_type == ME => {
-                ok(f, f.enter_event_mode(), "fmi2EnterEventMode");
+                ok(f, f.enter_event(), "fmi2EnterEventMode");
                 set(f, &p.later[1..]);
                 to_continuous_time(f);
             }
@@ -403,7 +382,7 @@ fn continuation(f: &CFmu, p: &Plan, t: f64) -> Vec<Vec<u64>> {
         t = step(f, p, t);
         trace.push(observe(f));
         if f.fmu_type == CS {
-            let (s, d) = f.output_derivatives(&f.output_vrs(), 1);
+            let (s, d) = f.output_derivatives(&c::real_output_vrs(), 1);
             ok(f, s, "fmi2GetRealOutputDerivatives");
             trace.push(bits(&d));
         }
@@ -457,18 +436,18 @@ fn drive(f: &CFmu, p: &Plan, stage: Stage) -> f64 {
         }
         Stage::InsideStep => euler(f, t, 0.5 * p.h_me),
         Stage::AtEvent | Stage::AfterEvent => {
-            let (s, before) = f.event_indicators();
+            let (s, before) = f.get_z();
             ok(f, s, "fmi2GetEventIndicators");
             set(f, p.event.0);
-            let (s, at) = f.event_indicators();
+            let (s, at) = f.get_z();
             ok(f, s, "fmi2GetEventIndicators");
             let fired = before
                 .iter()
                 .zip(&at)
                 .filter(|(a, b)| (**a > 0.0) != (**b > 0.0))
                 .count();
-            assert_eq!(fired, p.event.1, "{}: indicators fired", id(f.md));
-            ok(f, f.enter_event_mode(), "fmi2EnterEventMode");
+            assert_eq!(fired, p.event.1, "{}: indicators fired", id(md()));
+            ok(f, f.enter_event(), "fmi2EnterEventMode");
             if stage == Stage::AfterEvent {
                 iterate(f);
             }
@@ -503,18 +482,14 @@ fn after(f: &CFmu, p: &Plan, stage: Stage, t: f64) -> Vec<Vec<u64>> {
             continuation(f, p, t)
         }
         Stage::AfterEvent => {
-            ok(
-                f,
-                f.enter_continuous_time_mode(),
-                "fmi2EnterContinuousTimeMode",
-            );
+            ok(f, f.enter_ct(), "fmi2EnterContinuousTimeMode");
             continuation(f, p, t)
         }
         Stage::StepFailed => {
             let mut v = 0;
             // SAFETY: live instance, a valid slot.
             let s =
-                unsafe { (f.lib.fmi2GetStatus)(f.c, sys::fmi2StatusKind_fmi2DoStepStatus, &mut v) };
+                unsafe { (lib().fmi2GetStatus)(f.c, sys::fmi2StatusKind_fmi2DoStepStatus, &mut v) };
             assert_eq!(
                 (s, v),
                 (sys::fmi2Status_fmi2OK, sys::fmi2Status_fmi2Discard)
@@ -522,7 +497,7 @@ fn after(f: &CFmu, p: &Plan, stage: Stage, t: f64) -> Vec<Vec<u64>> {
             let mut last = f64::NAN;
             // SAFETY: live instance, a valid slot.
             let s = unsafe {
-                (f.lib.fmi2GetRealStatus)(
+                (lib().fmi2GetRealStatus)(
                     f.c,
                     sys::fmi2StatusKind_fmi2LastSuccessfulTime,
                     &mut last,
@@ -826,7 +801,8 @@ fn model_exchange_corrupted_bytes_are_refused_and_change_nothing() {
     corrupted(ME);
 }
 
-/// The genuine bytes of `u` in the middle of a transient in type `ty`.
+/// The genuine bytes of `u` in the middle of a transient in type `ty` (`u` stays the thread's
+/// FMU).
 fn genuine(u: &Subject, ty: sys::fmi2Type) -> Vec<u8> {
     let f = u.instance(ty);
     drive(&f, u.plan, mid_transient(ty));
@@ -869,7 +845,7 @@ fn foreign(ty: sys::fmi2Type) {
             x[l.guid.0 + 1..l.guid.0 + 9].copy_from_slice(b"0badc0de");
         });
         let guid = text(&other_guid, l.guid);
-        assert_ne!(guid, u.md.guid);
+        assert_ne!(guid, u.fmu.md.guid);
         r.refused(
             "another GUID",
             &other_guid,
@@ -945,6 +921,7 @@ fn foreign(ty: sys::fmi2Type) {
         // The genuine bytes of the other FMUs, and their payloads in this FMU's header.
         for v in subjects().iter().filter(|v| v.name() != u.name()) {
             let theirs = genuine(v, ty);
+            u.select();
             r.refused(
                 &format!("the bytes of {}", v.name()),
                 &theirs,

@@ -2,8 +2,9 @@
 //! `dlopen`, all 44 functions resolved ([`fmi2_cs::testing::LoadedFmu`], found and loaded by
 //! the shared `tests/common`), an instance wrapper that logs into a [`Recorder`] and can be
 //! instantiated with any arguments, and variables looked up in the model description
-//! (through `fmi2_build`, never a hand-made list). [`CFmu::of`] makes an instance of any
-//! other loaded FMU library, of either interface type, with the Model Exchange calls too.
+//! (through `fmi2_build`, never a hand-made list). A test may choose another FMU of the
+//! workspace for its thread ([`use_fmu`], [`rig_fmu`]): the functions and the wrapper then use
+//! that FMU's library and description.
 
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
@@ -13,14 +14,115 @@ use fmi2_cs::Status;
 use fmi2_cs::sys;
 use fmi2_cs::testing::{self, LoadedFmu, Rec, Recorder};
 
-/// The valve library, loaded once per test process (by the shared `tests/common`).
+/// The library of this thread's FMU ([`use_fmu`]; the valve unless another was chosen),
+/// loaded once per test process.
 pub fn lib() -> &'static LoadedFmu {
-    crate::common::fmu()
+    current_fmu().map_or_else(crate::common::fmu, |f| f.lib)
 }
 
-/// `modelDescription.xml`, parsed and checked by `fmi2_build` (by the shared `tests/common`).
+/// The `modelDescription.xml` of this thread's FMU ([`use_fmu`]; the valve unless another was
+/// chosen), parsed and checked by `fmi2_build`.
 pub fn md() -> &'static ModelDescription {
-    crate::common::model_description()
+    current_fmu().map_or_else(crate::common::model_description, |f| f.md)
+}
+
+/// One FMU of the workspace: its loaded library and its model description.
+pub struct Fmu {
+    /// Its crate's package name (`pc-flow-control-valve`, `piston-pump`, ...).
+    pub package: &'static str,
+    /// The library.
+    pub lib: &'static LoadedFmu,
+    /// Its `modelDescription.xml`.
+    pub md: &'static ModelDescription,
+}
+
+thread_local! {
+    static CURRENT: std::cell::Cell<Option<&'static Fmu>> = const { std::cell::Cell::new(None) };
+}
+
+/// Makes `fmu` the FMU of [`lib`], [`md`], [`vr`] and [`CFmu`] on this thread (a test's own
+/// thread: tests run in parallel, each on one FMU).
+pub fn use_fmu(fmu: &'static Fmu) {
+    CURRENT.with(|c| c.set(Some(fmu)));
+}
+
+/// The FMU chosen with [`use_fmu`] on this thread, if any.
+pub fn current_fmu() -> Option<&'static Fmu> {
+    CURRENT.with(std::cell::Cell::get)
+}
+
+/// The valve (the top-level crate) as an [`Fmu`].
+pub fn valve_fmu() -> &'static Fmu {
+    static VALVE: std::sync::OnceLock<Fmu> = std::sync::OnceLock::new();
+    VALVE.get_or_init(|| Fmu {
+        package: "pc-flow-control-valve",
+        lib: crate::common::fmu(),
+        md: crate::common::model_description(),
+    })
+}
+
+/// The rig FMU of the crate `fmus/<package>` (`piston-pump`, `accumulator`, `needle-valve`),
+/// loaded once per test process: its library from the profile directory of this test
+/// binary, built there first by `cargo build --lib -p <package>` (same profile) so that it is
+/// never older than its sources. A Windows build of the test (run under wine, where it cannot
+/// start cargo) takes the library that `scripts/windows/test` builds before it.
+pub fn rig_fmu(package: &'static str) -> &'static Fmu {
+    static RIG: std::sync::Mutex<Vec<&'static Fmu>> = std::sync::Mutex::new(Vec::new());
+    let mut loaded = RIG
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    if let Some(f) = loaded.iter().find(|f| f.package == package) {
+        return f;
+    }
+    let exe = std::env::current_exe().expect("test executable path");
+    let deps = exe.parent().expect("deps directory");
+    let profile = deps.parent().expect("profile directory");
+    if !cfg!(windows) {
+        let mut cmd = std::process::Command::new(env!("CARGO"));
+        // With the features a test build gives the crate (its dev-dependency enables
+        // `fmi2-cs/testing`), so that this build and `cargo test` do not rebuild the library
+        // in turn.
+        cmd.args([
+            "build",
+            "--lib",
+            "-p",
+            package,
+            "--features",
+            "fmi2-cs/testing",
+        ]);
+        if profile.file_name().is_some_and(|n| n == "release") {
+            cmd.arg("--release");
+        }
+        assert!(
+            cmd.status().expect("cargo runs").success(),
+            "building {package} failed"
+        );
+    }
+    let file = format!(
+        "{}{}{}",
+        std::env::consts::DLL_PREFIX,
+        package.replace('-', "_"),
+        std::env::consts::DLL_SUFFIX
+    );
+    let path = [profile.join(&file), deps.join(&file)]
+        .into_iter()
+        .find(|p| p.is_file())
+        .unwrap_or_else(|| panic!("{file} not found in {}", profile.display()));
+    let xml = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fmus")
+        .join(package)
+        .join("modelDescription.xml");
+    let fmu: &'static Fmu = Box::leak(Box::new(Fmu {
+        package,
+        lib: Box::leak(Box::new(
+            LoadedFmu::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())),
+        )),
+        md: Box::leak(Box::new(
+            fmi2_build::load(&xml).unwrap_or_else(|e| panic!("{}: {e}", xml.display())),
+        )),
+    }));
+    loaded.push(fmu);
+    fmu
 }
 
 /// The variable `name` of the model description.
@@ -80,10 +182,8 @@ pub struct CFmu {
     /// The log of this instance (its `componentEnvironment`).
     pub rec: Box<Recorder>,
     _callbacks: Box<sys::fmi2CallbackFunctions>,
-    /// The library the instance is of (the valve's unless made by [`CFmu::of`]).
-    pub lib: &'static LoadedFmu,
-    /// That library's model description.
-    pub md: &'static ModelDescription,
+    /// The library that made the instance (frees it).
+    owner: &'static LoadedFmu,
     /// The interface type it was instantiated as.
     pub fmu_type: sys::fmi2Type,
 }
@@ -135,32 +235,6 @@ impl CFmu {
 
     /// `fmi2Instantiate` with `args`; on NULL, the messages logged.
     pub fn instantiate(args: &InstantiateArgs) -> Result<CFmu, Vec<Rec>> {
-        CFmu::instantiate_in(lib(), md(), args)
-    }
-
-    /// An instance of type `fmu_type` of the library `lib` described by `md`, with its GUID;
-    /// panics if that fails.
-    pub fn of(
-        lib: &'static LoadedFmu,
-        md: &'static ModelDescription,
-        fmu_type: sys::fmi2Type,
-    ) -> CFmu {
-        let args = InstantiateArgs {
-            name: Some(CString::new(md.model_name.clone()).expect("name without NUL")),
-            fmu_type,
-            guid: Some(CString::new(md.guid.clone()).expect("GUID without NUL")),
-            ..InstantiateArgs::default()
-        };
-        CFmu::instantiate_in(lib, md, &args)
-            .unwrap_or_else(|log| panic!("fmi2Instantiate failed: {log:?}"))
-    }
-
-    /// `fmi2Instantiate` with `args` in the library `lib` described by `md`.
-    pub fn instantiate_in(
-        lib: &'static LoadedFmu,
-        md: &'static ModelDescription,
-        args: &InstantiateArgs,
-    ) -> Result<CFmu, Vec<Rec>> {
         let rec = Box::new(Recorder::default());
         let mut callbacks = testing::callbacks(Some(&rec));
         if args.null_logger {
@@ -169,7 +243,7 @@ impl CFmu {
         let cstr = |s: &Option<CString>| s.as_ref().map_or(null(), |s| s.as_ptr());
         // SAFETY: valid strings or NULL, callbacks alive as long as the instance (kept in it).
         let c = unsafe {
-            (lib.fmi2Instantiate)(
+            (lib().fmi2Instantiate)(
                 cstr(&args.name),
                 args.fmu_type,
                 cstr(&args.guid),
@@ -191,8 +265,7 @@ impl CFmu {
             c,
             rec,
             _callbacks: callbacks,
-            lib,
-            md,
+            owner: lib(),
             fmu_type: args.fmu_type,
         })
     }
@@ -225,7 +298,8 @@ impl CFmu {
 
     /// `fmi2SetupExperiment(no tolerance, start, no stop time)`.
     pub fn setup(&self, start: f64) -> Status {
-        self.setup_experiment(None, start, None)
+        // SAFETY: live instance.
+        st(unsafe { (lib().fmi2SetupExperiment)(self.c, 0, 0.0, start, 0, 0.0) })
     }
 
     /// `fmi2SetupExperiment` with a tolerance and a stop time where given.
@@ -238,7 +312,7 @@ impl CFmu {
         let flag = |x: Option<f64>| i32::from(x.is_some());
         // SAFETY: live instance.
         st(unsafe {
-            (self.lib.fmi2SetupExperiment)(
+            (lib().fmi2SetupExperiment)(
                 self.c,
                 flag(tolerance),
                 tolerance.unwrap_or(0.0),
@@ -252,38 +326,38 @@ impl CFmu {
     /// `fmi2EnterInitializationMode`.
     pub fn enter(&self) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (self.lib.fmi2EnterInitializationMode)(self.c) })
+        st(unsafe { (lib().fmi2EnterInitializationMode)(self.c) })
     }
 
     /// `fmi2ExitInitializationMode`.
     pub fn exit(&self) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (self.lib.fmi2ExitInitializationMode)(self.c) })
+        st(unsafe { (lib().fmi2ExitInitializationMode)(self.c) })
     }
 
     /// `fmi2Terminate`.
     pub fn terminate(&self) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (self.lib.fmi2Terminate)(self.c) })
+        st(unsafe { (lib().fmi2Terminate)(self.c) })
     }
 
     /// `fmi2Reset`.
     pub fn reset(&self) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (self.lib.fmi2Reset)(self.c) })
+        st(unsafe { (lib().fmi2Reset)(self.c) })
     }
 
     /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = false)`.
     pub fn do_step(&self, t: f64, h: f64) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (self.lib.fmi2DoStep)(self.c, t, h, 0) })
+        st(unsafe { (lib().fmi2DoStep)(self.c, t, h, 0) })
     }
 
     /// `fmi2SetReal`.
     pub fn set_real(&self, vrs: &[u32], values: &[f64]) -> Status {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: live instance, arrays of the given length.
-        st(unsafe { (self.lib.fmi2SetReal)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
+        st(unsafe { (lib().fmi2SetReal)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
     }
 
     /// `fmi2GetReal`.
@@ -291,7 +365,7 @@ impl CFmu {
         let mut values = vec![0.0; vrs.len()];
         // SAFETY: live instance, arrays of the given length.
         let s =
-            unsafe { (self.lib.fmi2GetReal)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+            unsafe { (lib().fmi2GetReal)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         (st(s), values)
     }
 
@@ -299,16 +373,15 @@ impl CFmu {
     pub fn set_integer(&self, vrs: &[u32], values: &[i32]) -> Status {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: live instance, arrays of the given length.
-        st(unsafe { (self.lib.fmi2SetInteger)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
+        st(unsafe { (lib().fmi2SetInteger)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
     }
 
     /// `fmi2GetInteger`.
     pub fn get_integer(&self, vrs: &[u32]) -> (Status, Vec<i32>) {
         let mut values = vec![0; vrs.len()];
         // SAFETY: live instance, arrays of the given length.
-        let s = unsafe {
-            (self.lib.fmi2GetInteger)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
-        };
+        let s =
+            unsafe { (lib().fmi2GetInteger)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         (st(s), values)
     }
 
@@ -316,16 +389,9 @@ impl CFmu {
     pub fn get_boolean(&self, vrs: &[u32]) -> (Status, Vec<i32>) {
         let mut values = vec![0; vrs.len()];
         // SAFETY: live instance, arrays of the given length.
-        let s = unsafe {
-            (self.lib.fmi2GetBoolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
-        };
+        let s =
+            unsafe { (lib().fmi2GetBoolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         (st(s), values)
-    }
-
-    /// `fmi2SetRealInputDerivatives` of one input.
-    pub fn set_input_derivative(&self, vr: u32, order: i32, value: f64) -> Status {
-        // SAFETY: live instance, one-element arrays.
-        st(unsafe { (self.lib.fmi2SetRealInputDerivatives)(self.c, &vr, 1, &order, &value) })
     }
 
     /// `fmi2GetRealOutputDerivatives` of order `order` of `vrs`.
@@ -334,7 +400,7 @@ impl CFmu {
         let mut values = vec![f64::NAN; vrs.len()];
         // SAFETY: live instance, arrays of the given length.
         let s = unsafe {
-            (self.lib.fmi2GetRealOutputDerivatives)(
+            (lib().fmi2GetRealOutputDerivatives)(
                 self.c,
                 vrs.as_ptr(),
                 vrs.len(),
@@ -345,38 +411,44 @@ impl CFmu {
         (st(s), values)
     }
 
+    /// `fmi2SetRealInputDerivatives` of one input.
+    pub fn set_input_derivative(&self, vr: u32, order: i32, value: f64) -> Status {
+        // SAFETY: live instance, one-element arrays.
+        st(unsafe { (lib().fmi2SetRealInputDerivatives)(self.c, &vr, 1, &order, &value) })
+    }
+
     /// `fmi2GetFMUstate` into a new state.
     pub fn get_state(&self) -> (Status, sys::fmi2FMUstate) {
         let mut s: sys::fmi2FMUstate = null_mut();
         // SAFETY: live instance, a valid slot.
-        let r = unsafe { (self.lib.fmi2GetFMUstate)(self.c, &mut s) };
+        let r = unsafe { (lib().fmi2GetFMUstate)(self.c, &mut s) };
         (st(r), s)
     }
 
     /// `fmi2SetFMUstate`.
     pub fn set_state(&self, s: sys::fmi2FMUstate) -> Status {
         // SAFETY: live instance; the layer checks `s` against its registry.
-        st(unsafe { (self.lib.fmi2SetFMUstate)(self.c, s) })
+        st(unsafe { (lib().fmi2SetFMUstate)(self.c, s) })
     }
 
     /// `fmi2FreeFMUstate`.
     pub fn free_state(&self, s: &mut sys::fmi2FMUstate) -> Status {
         // SAFETY: live instance, a valid slot.
-        st(unsafe { (self.lib.fmi2FreeFMUstate)(self.c, s) })
+        st(unsafe { (lib().fmi2FreeFMUstate)(self.c, s) })
     }
 
     /// `fmi2SerializedFMUstateSize` and `fmi2SerializeFMUstate`.
     pub fn serialize(&self, s: sys::fmi2FMUstate) -> (Status, Vec<u8>) {
         let mut size = 0usize;
         // SAFETY: live instance, a valid size slot.
-        let r = st(unsafe { (self.lib.fmi2SerializedFMUstateSize)(self.c, s, &mut size) });
+        let r = st(unsafe { (lib().fmi2SerializedFMUstateSize)(self.c, s, &mut size) });
         if r != Status::Ok {
             return (r, Vec::new());
         }
         let mut bytes = vec![0u8; size];
         // SAFETY: a buffer of `size` bytes.
         let r =
-            unsafe { (self.lib.fmi2SerializeFMUstate)(self.c, s, bytes.as_mut_ptr().cast(), size) };
+            unsafe { (lib().fmi2SerializeFMUstate)(self.c, s, bytes.as_mut_ptr().cast(), size) };
         (st(r), bytes)
     }
 
@@ -384,7 +456,7 @@ impl CFmu {
     pub fn deserialize_into(&self, bytes: &[u8], slot: &mut sys::fmi2FMUstate) -> Status {
         // SAFETY: live instance, `bytes.len()` readable bytes, a valid slot.
         st(unsafe {
-            (self.lib.fmi2DeSerializeFMUstate)(self.c, bytes.as_ptr().cast(), bytes.len(), slot)
+            (lib().fmi2DeSerializeFMUstate)(self.c, bytes.as_ptr().cast(), bytes.len(), slot)
         })
     }
 
@@ -395,18 +467,9 @@ impl CFmu {
         (r, s)
     }
 
-    /// Value references of the Real outputs of the instance's description.
-    pub fn output_vrs(&self) -> Vec<u32> {
-        let outputs = self.md.variables.iter();
-        outputs
-            .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
-            .map(|v| v.vr)
-            .collect()
-    }
-
     /// All Real outputs; panics unless `fmi2GetReal` returns OK.
     pub fn outputs(&self) -> Vec<f64> {
-        let (s, v) = self.get_real(&self.output_vrs());
+        let (s, v) = self.get_real(&real_output_vrs());
         assert_eq!(
             s,
             Status::Ok,
@@ -432,80 +495,97 @@ impl CFmu {
     }
 }
 
-/// A Model Exchange array getter of the C API (`fmi2GetContinuousStates` and its kind).
-type ArrayGetter = <sys::fmi2GetDerivativesTYPE as testing::FnOf>::F;
-
-/// Model Exchange (thin wrappers, valid pointers; the lengths from the model description).
+/// The Model Exchange functions of a [`CFmu`] (valid pointers; the catalog calls the raw
+/// functions for invalid ones).
 impl CFmu {
-    /// `fmi2SetTime`.
-    pub fn set_time(&self, t: f64) -> Status {
-        // SAFETY: live instance.
-        st(unsafe { (self.lib.fmi2SetTime)(self.c, t) })
-    }
-
-    /// `fmi2SetContinuousStates`.
-    pub fn set_continuous_states(&self, x: &[f64]) -> Status {
-        // SAFETY: live instance, `x.len()` readable values.
-        st(unsafe { (self.lib.fmi2SetContinuousStates)(self.c, x.as_ptr(), x.len()) })
-    }
-
-    fn array(&self, get: ArrayGetter, n: usize) -> (Status, Vec<f64>) {
-        let mut v = vec![f64::NAN; n];
-        // SAFETY: live instance, `n` writable values.
-        let s = unsafe { get(self.c, v.as_mut_ptr(), n) };
-        (st(s), v)
-    }
-
-    /// `fmi2GetContinuousStates` of all the description's states.
-    pub fn continuous_states(&self) -> (Status, Vec<f64>) {
-        self.array(self.lib.fmi2GetContinuousStates, self.md.states().len())
-    }
-
-    /// `fmi2GetDerivatives` of all the description's states.
-    pub fn derivatives(&self) -> (Status, Vec<f64>) {
-        self.array(self.lib.fmi2GetDerivatives, self.md.states().len())
-    }
-
-    /// `fmi2GetEventIndicators`, `numberOfEventIndicators` of them.
-    pub fn event_indicators(&self) -> (Status, Vec<f64>) {
-        let n = self.md.number_of_event_indicators;
-        self.array(self.lib.fmi2GetEventIndicators, n)
-    }
-
-    /// `fmi2GetNominalsOfContinuousStates` of all the description's states.
-    pub fn nominals(&self) -> (Status, Vec<f64>) {
-        let n = self.md.states().len();
-        self.array(self.lib.fmi2GetNominalsOfContinuousStates, n)
-    }
-
-    /// `fmi2CompletedIntegratorStep(noSetFMUStatePriorToCurrentPoint = false)`: the status,
-    /// `enterEventMode` and `terminateSimulation`.
-    pub fn completed_integrator_step(&self) -> (Status, bool, bool) {
-        let (mut enter, mut stop) = (0, 0);
-        // SAFETY: live instance, two writable flags.
-        let s = unsafe { (self.lib.fmi2CompletedIntegratorStep)(self.c, 0, &mut enter, &mut stop) };
-        (st(s), enter != 0, stop != 0)
-    }
-
     /// `fmi2EnterEventMode`.
-    pub fn enter_event_mode(&self) -> Status {
+    pub fn enter_event(&self) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (self.lib.fmi2EnterEventMode)(self.c) })
+        st(unsafe { (lib().fmi2EnterEventMode)(self.c) })
+    }
+
+    /// `fmi2NewDiscreteStates`, with the event info it wrote.
+    pub fn new_discrete_states(&self) -> (Status, sys::fmi2EventInfo) {
+        let mut info = sys::fmi2EventInfo::default();
+        // SAFETY: live instance, a writable event info.
+        let s = st(unsafe { (lib().fmi2NewDiscreteStates)(self.c, &mut info) });
+        (s, info)
+    }
+
+    /// Event iteration until no new discrete states are needed (at most 20 rounds); the
+    /// first status other than OK, if any.
+    pub fn iterate(&self) -> Status {
+        for _ in 0..20 {
+            let (s, info) = self.new_discrete_states();
+            if s != Status::Ok || info.newDiscreteStatesNeeded == 0 {
+                return s;
+            }
+        }
+        panic!("event iteration does not converge: {:?}", self.take_log());
     }
 
     /// `fmi2EnterContinuousTimeMode`.
-    pub fn enter_continuous_time_mode(&self) -> Status {
+    pub fn enter_ct(&self) -> Status {
         // SAFETY: live instance.
-        st(unsafe { (self.lib.fmi2EnterContinuousTimeMode)(self.c) })
+        st(unsafe { (lib().fmi2EnterContinuousTimeMode)(self.c) })
     }
 
-    /// `fmi2NewDiscreteStates`.
-    pub fn new_discrete_states(&self) -> (Status, sys::fmi2EventInfo) {
-        // SAFETY: five integers and a double: all zero is a valid value.
-        let mut e: sys::fmi2EventInfo = unsafe { std::mem::zeroed() };
-        // SAFETY: live instance, a writable event info.
-        let s = unsafe { (self.lib.fmi2NewDiscreteStates)(self.c, &mut e) };
-        (st(s), e)
+    /// `fmi2CompletedIntegratorStep(noSetFMUStatePriorToCurrentPoint = false)`: the status and
+    /// whether the FMU asks for an event.
+    pub fn completed(&self) -> (Status, bool) {
+        let (mut enter, mut terminate) = (0, 0);
+        // SAFETY: live instance, two writable flags.
+        let s = st(unsafe {
+            (lib().fmi2CompletedIntegratorStep)(self.c, 0, &mut enter, &mut terminate)
+        });
+        (s, enter != 0)
+    }
+
+    /// `fmi2SetTime`.
+    pub fn set_time(&self, t: f64) -> Status {
+        // SAFETY: live instance.
+        st(unsafe { (lib().fmi2SetTime)(self.c, t) })
+    }
+
+    /// `fmi2SetContinuousStates`.
+    pub fn set_x(&self, x: &[f64]) -> Status {
+        // SAFETY: live instance, `x.len()` readable values.
+        st(unsafe { (lib().fmi2SetContinuousStates)(self.c, x.as_ptr(), x.len()) })
+    }
+
+    /// `n` values of a Model Exchange array getter.
+    fn me_array(
+        &self,
+        n: usize,
+        get: <sys::fmi2GetDerivativesTYPE as testing::FnOf>::F,
+    ) -> (Status, Vec<f64>) {
+        let mut v = vec![f64::NAN; n];
+        // SAFETY: live instance, `n` writable values.
+        let s = st(unsafe { get(self.c, v.as_mut_ptr(), n) });
+        (s, v)
+    }
+
+    /// `fmi2GetContinuousStates` of the description's `nx` states.
+    pub fn get_x(&self) -> (Status, Vec<f64>) {
+        self.me_array(md().states().len(), lib().fmi2GetContinuousStates)
+    }
+
+    /// `fmi2GetDerivatives` of the description's `nx` states.
+    pub fn get_dx(&self) -> (Status, Vec<f64>) {
+        self.me_array(md().states().len(), lib().fmi2GetDerivatives)
+    }
+
+    /// `fmi2GetEventIndicators` of the description's `ni` indicators.
+    pub fn get_z(&self) -> (Status, Vec<f64>) {
+        self.me_array(
+            md().number_of_event_indicators,
+            lib().fmi2GetEventIndicators,
+        )
+    }
+
+    /// `fmi2GetNominalsOfContinuousStates` of the description's `nx` states.
+    pub fn nominals(&self) -> (Status, Vec<f64>) {
+        self.me_array(md().states().len(), lib().fmi2GetNominalsOfContinuousStates)
     }
 }
 
@@ -520,7 +600,7 @@ impl Drop for CFmu {
         if !self.c.is_null() {
             // SAFETY: the live instance, freed exactly once (the recorder outlives it: fields
             // drop after this).
-            unsafe { (self.lib.fmi2FreeInstance)(self.c) };
+            unsafe { (self.owner.fmi2FreeInstance)(self.c) };
         }
     }
 }
