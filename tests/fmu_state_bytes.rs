@@ -254,17 +254,10 @@ fn ok(f: &CFmu, s: Status, what: &str) {
     assert_eq!(s, Status::Ok, "{}: {what}: {:?}", id(md()), f.take_log());
 }
 
-/// Value reference of `name` in the instance's description.
-fn vr(_f: &CFmu, name: &str) -> u32 {
-    md().variable(name)
-        .unwrap_or_else(|| panic!("{}: no variable {name}", id(md())))
-        .vr
-}
-
 /// `fmi2SetReal` of each (name, value).
 fn set(f: &CFmu, values: &[(&str, f64)]) {
     for (name, x) in values {
-        ok(f, f.set_real(&[vr(f, name)], &[*x]), name);
+        ok(f, f.set_real(&[c::vr(name)], &[*x]), name);
     }
 }
 
@@ -421,12 +414,12 @@ fn drive(f: &CFmu, p: &Plan, stage: Stage) -> f64 {
     match stage {
         Stage::Ramp => {
             for (name, order, x) in p.ramp {
-                let s = f.set_input_derivative(vr(f, name), *order, *x);
+                let s = f.set_input_derivative(c::vr(name), *order, *x);
                 ok(f, s, "fmi2SetRealInputDerivatives");
             }
         }
         Stage::StepFailed => {
-            let s = f.set_input_derivative(vr(f, p.discard.0), 1, p.discard.1);
+            let s = f.set_input_derivative(c::vr(p.discard.0), 1, p.discard.1);
             ok(f, s, "fmi2SetRealInputDerivatives");
             assert_eq!(f.do_step(t, 1.0), Status::Discard, "{:?}", f.take_log());
             f.assert_logged(
