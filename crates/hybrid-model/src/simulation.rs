@@ -1112,9 +1112,13 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
     }
 
     /// The time derivative (`order` 1) of Real output `vr` at the current point, along the
-    /// states' derivatives and the inputs' derivatives, in the current mode: a central
-    /// difference over a time increment that moves every state and input by about 1e-6 of
-    /// its nominal size.
+    /// states' derivatives and the inputs' derivatives, in the current mode. Analytic where the
+    /// model gives the output's row of [`HybridModel::output_jacobian`] and does not depend on
+    /// time explicitly ([`HybridModel::explicit_time`]): the chain rule
+    /// `sum_i dy/dx_i dx_i/dt + sum_j dy/du_j du_j/dt` over the states, quadratures and inputs
+    /// (a state or quadrature output is its derivative). Otherwise
+    /// [`output_derivative_by_difference`](Self::output_derivative_by_difference). A result
+    /// that is not finite is refused.
     pub fn output_derivative(&mut self, vr: u32, order: i32) -> ModelResult<f64> {
         if order != 1 {
             return Err(format!(
@@ -1129,6 +1133,84 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         let mut dq = [0.0; MAX_QUAD];
         self.model
             .derivatives(&self.point(&u), &mut dy, &mut dq[..M::N_QUAD]);
+        let (d, how) = match self.analytic_output_derivative(vr, &u, &dy, &dq) {
+            Some(d) => (d, "chain rule along"),
+            None => (
+                self.difference_output_derivative(vr, &u, &dy, &dq)?,
+                "difference along",
+            ),
+        };
+        if !d.is_finite() {
+            return Err(format!(
+                "the time derivative evaluates to {d} (overflow in the {how} the states and \
+                 input derivatives)"
+            ));
+        }
+        Ok(d)
+    }
+
+    /// The time derivative of Real output `vr` at the current point in the current mode (as
+    /// [`output_derivative`](Self::output_derivative)) by a central difference over a time
+    /// increment that moves every state and input by about 1e-6 of its nominal size: the path
+    /// for a model without [`HybridModel::output_jacobian`] or with explicit time dependence,
+    /// and a check of the analytic one.
+    pub fn output_derivative_by_difference(&mut self, vr: u32) -> ModelResult<f64> {
+        if !self.is_initialized() {
+            return Err("output derivatives need an initialized model".to_owned());
+        }
+        let u = self.inputs();
+        let mut dy = [0.0; N];
+        let mut dq = [0.0; MAX_QUAD];
+        self.model
+            .derivatives(&self.point(&u), &mut dy, &mut dq[..M::N_QUAD]);
+        self.difference_output_derivative(vr, &u, &dy, &dq)
+    }
+
+    /// The chain rule of [`output_derivative`](Self::output_derivative) at inputs `u` with state
+    /// derivatives `dy` and quadrature integrands `dq`; `None` where the model does not give it
+    /// (explicit time dependence, no analytic row for `vr`).
+    fn analytic_output_derivative(
+        &self,
+        vr: u32,
+        u: &[f64; MAX_INPUTS],
+        dy: &[f64; N],
+        dq: &[f64; MAX_QUAD],
+    ) -> Option<f64> {
+        if let Some(i) = Self::state_index(vr) {
+            return Some(if i < N { dy[i] } else { dq[i - N] });
+        }
+        if self.model.explicit_time() {
+            return None;
+        }
+        let mut found = None;
+        let analytic = self.model.output_jacobian(&self.point(u), &mut |v, row| {
+            if v == vr && found.is_none() {
+                let mut d = 0.0;
+                for i in 0..N {
+                    d += row.dy[i] * dy[i];
+                }
+                for k in 0..M::N_QUAD {
+                    d += row.dq[k] * dq[k];
+                }
+                for j in 0..Self::N_U {
+                    d += row.du[j] * self.rates[j][0];
+                }
+                found = Some(d);
+            }
+        });
+        if analytic { found } else { None }
+    }
+
+    /// The central difference of [`output_derivative_by_difference`](
+    /// Self::output_derivative_by_difference) at inputs `u` with state derivatives `dy` and
+    /// quadrature integrands `dq` (the result may be non-finite).
+    fn difference_output_derivative(
+        &self,
+        vr: u32,
+        u: &[f64; MAX_INPUTS],
+        dy: &[f64; N],
+        dq: &[f64; MAX_QUAD],
+    ) -> ModelResult<f64> {
         let nominal = self.model.nominals();
         let mut speed: f64 = 0.0;
         for i in 0..N {
@@ -1154,7 +1236,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
             for i in 0..M::N_QUAD {
                 q[i] += s * dt * dq[i];
             }
-            let u = inputs_along(&u, &self.rates, Self::N_U, 0.0, s * dt);
+            let u = inputs_along(u, &self.rates, Self::N_U, 0.0, s * dt);
             let at = At {
                 t: self.t + s * dt,
                 u: &u[..Self::N_U],
@@ -1175,14 +1257,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         let (Some(p), Some(m)) = (value_at(1.0), value_at(-1.0)) else {
             return Err(format!("value reference {vr} is not a Real output"));
         };
-        let d = (p - m) / (2.0 * dt);
-        if !d.is_finite() {
-            return Err(format!(
-                "the time derivative evaluates to {d} (overflow in the difference along the \
-                 states and input derivatives)"
-            ));
-        }
-        Ok(d)
+        Ok((p - m) / (2.0 * dt))
     }
 
     /// Directional derivative of the Real `unknowns` (outputs, state derivatives, states)
