@@ -4,6 +4,9 @@
 //! directional derivatives, input interpolation, output derivatives).
 
 mod common;
+#[allow(unused_macros)]
+#[path = "../fmus/common/fmu_checks.rs"]
+mod fmu_checks;
 
 use std::ptr::null_mut;
 
@@ -407,48 +410,75 @@ fn input_derivatives_ramp_the_inputs_within_a_step() {
     assert!((c.real("q_d") - qb).abs() > 10.0 * (qa - qb).abs());
 }
 
+/// The spool's contact state (`contact`: 0 moving, 1 on the left stop, ...).
+fn contact(inst: &Instance) -> i32 {
+    let (r, mut c) = (vr("contact"), -1);
+    // SAFETY: live instance, one value.
+    assert_eq!(unsafe { (fmu().fmi2GetInteger)(inst.c, &r, 1, &mut c) }, OK);
+    c
+}
+
 #[test]
 fn output_derivatives_are_the_time_derivatives() {
-    let inst = Instance::initialized("od", 0.0, &[("p_u", 2e6 + ATM)]);
-    assert_eq!(inst.set_real("p_u", 14e6 + ATM), OK);
-    assert_eq!(inst.step(0.0, 5e-4), OK); // the flow is falling back after the spike
-    let names = ["q_d", "x", "p_c", "vol_d"];
-    let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
-    let orders = [1; 4];
-    let mut d = [0.0; 4];
-    // SAFETY: live instance, arrays of 4.
-    let s = unsafe {
-        (fmu().fmi2GetRealOutputDerivatives)(
+    // At `t` s, with the inputs ramped at `rates` (input, per s) since the last step: the
+    // output derivatives against a 20 ns step (at an integrator tolerance of 1e-10, so that the
+    // step's end state is exact enough for the difference quotient).
+    let check = |inst: &Instance, rates: &[(&str, f64)], t: f64| {
+        let ramps: Vec<(u32, f64)> = rates.iter().map(|&(n, r)| (vr(n), r)).collect();
+        let worst = fmu_checks::output_derivatives_over_a_step(
+            fmu(),
             inst.c,
-            vrs.as_ptr(),
-            4,
-            orders.as_ptr(),
-            d.as_mut_ptr(),
-        )
-    };
-    assert_eq!(s, OK, "{:?}", inst.rec.all());
-    let before = inst.reals(&names);
-    let h = 1e-7;
-    assert_eq!(inst.step(5e-4, h), OK);
-    let after = inst.reals(&names);
-    for i in 0..4 {
-        let fd = (after[i] - before[i]) / h;
-        assert!(
-            (d[i] - fd).abs() <= 2e-3 * fd.abs().max(d[i].abs()),
-            "d{}/dt: FMU {} vs step difference {fd}",
-            names[i],
-            d[i]
+            <pc_flow_control_valve::ValveFmu as fmi2_cs::Fmi2Model>::VARIABLES,
+            (&ramps, true),
+            t,
+            2e-8,
+            1e-5,
         );
-    }
+        println!("contact {}: {worst}", contact(inst));
+    };
+    let ramp = |inst: &Instance, rates: &[(&str, f64)]| {
+        for &(n, r) in rates {
+            let v = vr(n);
+            // SAFETY: live instance, one value.
+            let s = unsafe { (fmu().fmi2SetRealInputDerivatives)(inst.c, &v, 1, &1, &r) };
+            assert_eq!(s, OK);
+        }
+    };
+    // Moving: the flow falling back after a jump of the inlet pressure that keeps rising.
+    let rates = [("p_u", 2e8), ("p_d", -3e7), ("h_c", 0.05)];
+    let moving = Instance::initialized("od", 0.0, &[("p_u", 2e6 + ATM), ("solver.rtol", 1e-10)]);
+    assert_eq!(moving.set_real("p_u", 14e6 + ATM), OK);
+    ramp(&moving, &rates);
+    assert_eq!(moving.step(0.0, 5e-4), OK);
+    assert_eq!(contact(&moving), 0, "the spool moves");
+    check(&moving, &rates, 5e-4);
+    // Resting on the left stop (fully open): the inlet pressure too low to move the spool.
+    let rates = [("p_u", 1e8), ("p_d", -1e7), ("h_c", 0.01)];
+    let resting =
+        Instance::initialized("rest", 0.0, &[("p_u", 0.3e6 + ATM), ("solver.rtol", 1e-10)]);
+    ramp(&resting, &rates);
+    assert_eq!(resting.step(0.0, 1e-3), OK);
+    assert_eq!(contact(&resting), 1, "the spool rests on the left stop");
+    check(&resting, &rates, 1e-3);
+    assert_eq!(contact(&resting), 1, "and still does after the step");
+
+    // dx/dt is v.
+    let (r, mut d) = ([vr("x")], [0.0]);
+    // SAFETY: live instance, one value each.
+    let s = unsafe {
+        (fmu().fmi2GetRealOutputDerivatives)(moving.c, r.as_ptr(), 1, &1, d.as_mut_ptr())
+    };
+    assert_eq!(s, OK);
     assert!(
-        (d[1] - inst.real("v")).abs() <= 1e-3 * d[1].abs(),
-        "dx/dt is v"
+        (d[0] - moving.real("v")).abs() <= 1e-9 * d[0].abs(),
+        "dx/dt {} is v {}",
+        d[0],
+        moving.real("v")
     );
     // Order 2 is not declared (maxOutputDerivativeOrder = 1) and is refused.
-    let two = 2;
     // SAFETY: as above.
     let s = unsafe {
-        (fmu().fmi2GetRealOutputDerivatives)(inst.c, vrs.as_ptr(), 1, &two, d.as_mut_ptr())
+        (fmu().fmi2GetRealOutputDerivatives)(moving.c, r.as_ptr(), 1, &2, d.as_mut_ptr())
     };
     assert_eq!(s, ERROR);
 }

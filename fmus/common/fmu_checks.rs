@@ -11,7 +11,7 @@ use std::process::Command;
 
 use fmi2_cs::sys;
 use fmi2_cs::testing::{FUNCTIONS, LoadedFmu, Recorder, exported_symbols, instantiate};
-use hybrid_model::{Causality, VarInfo, VarType};
+use hybrid_model::{Causality, VarInfo, VarType, Variability};
 
 /// Declares the checks every rig FMU runs as `#[test]` functions of the including test crate:
 /// the exported symbols, the GUID check, and every variable read and set (with `n` steps of
@@ -387,4 +387,160 @@ pub fn derivatives_and_states_through_the_c_abi(
     unsafe {
         assert_eq!((fmu.fmi2FreeFMUstate)(a.c, &mut state), OK);
     }
+}
+
+/// An operating point for [`output_derivatives_match_a_short_step`]: start values set in
+/// initialization mode, input ramps, and warm-up steps along them before the check.
+pub struct OutputDerivativePoint {
+    /// What the point is, for messages.
+    pub name: &'static str,
+    /// `(variable, value)` set in initialization mode.
+    pub start: &'static [(&'static str, f64)],
+    /// `(input, rate per s)` given by `fmi2SetRealInputDerivatives` (order 1) after
+    /// initialization.
+    pub rates: &'static [(&'static str, f64)],
+    /// `n` warm-up steps of `h` s along the ramps before the check, as `(h, n)`.
+    pub warmup: (f64, usize),
+    /// Whether some output feeds through from a ramped input (then the check also shows that
+    /// the ramps' term matters at this point).
+    pub feedthrough: bool,
+}
+
+/// At each point, through the C ABI: [`output_derivatives_over_a_step`] with a step of `h` s.
+pub fn output_derivatives_at_points(
+    s: &Subject,
+    points: &[OutputDerivativePoint],
+    h: f64,
+    tol: f64,
+) {
+    let fmu = s.load();
+    for p in points {
+        let inst = Instance::new(&fmu, s.guid).expect("instantiates");
+        inst.enter_initialization();
+        for &(name, x) in p.start {
+            assert_eq!(inst.set_real(s.var(name).vr, x), OK, "{}: {name}", p.name);
+        }
+        inst.exit_initialization();
+        let rates: Vec<(u32, f64)> = p.rates.iter().map(|&(n, r)| (s.var(n).vr, r)).collect();
+        set_input_rates(&fmu, inst.c, &rates);
+        let (h0, n) = p.warmup;
+        for k in 0..n {
+            assert_eq!(
+                inst.do_step(k as f64 * h0, h0),
+                OK,
+                "{}: warm-up step {k}",
+                p.name
+            );
+        }
+        let t = n as f64 * h0;
+        let worst = output_derivatives_over_a_step(
+            &fmu,
+            inst.c,
+            s.variables,
+            (&rates, p.feedthrough),
+            t,
+            h,
+            tol,
+        );
+        println!("{}: {}", p.name, worst);
+    }
+}
+
+/// `fmi2SetRealInputDerivatives` (order 1) of each `(input, rate)`.
+fn set_input_rates(fmu: &LoadedFmu, c: sys::fmi2Component, rates: &[(u32, f64)]) {
+    for &(vr, rate) in rates {
+        // SAFETY: a live instance, one value.
+        let st = unsafe { (fmu.fmi2SetRealInputDerivatives)(c, &vr, 1, &1, &rate) };
+        assert_eq!(st, OK, "input derivative of value reference {vr}");
+    }
+}
+
+/// Through the C ABI, at time `t` of an instance in step mode whose inputs move at `ramps.0`
+/// (`(input, rate per s)`, set again here): `fmi2GetRealOutputDerivatives` (order 1) of every
+/// continuous Real output at the start and at the end of one `fmi2DoStep` of `h` s, averaged
+/// (the trapezoidal rule, error O(h^2)), equals the output's difference quotient over the step,
+/// to `tol` relative or `1e-10` of `max(|output|, nominal)` per step. With `ramps.1` (an output
+/// feeds through from a ramped input) the ramps must matter as well: with the input derivatives
+/// zero, some output's derivative changes by more than `100 tol` relative (so a derivative that
+/// ignored them would fail). Returns the worst output and its
+/// relative disagreement, as text.
+pub fn output_derivatives_over_a_step(
+    fmu: &LoadedFmu,
+    c: sys::fmi2Component,
+    variables: &[VarInfo],
+    ramps: (&[(u32, f64)], bool),
+    t: f64,
+    h: f64,
+    tol: f64,
+) -> String {
+    let (rates, feedthrough) = ramps;
+    let outputs: Vec<&VarInfo> = variables
+        .iter()
+        .filter(|v| {
+            v.ty == VarType::Real
+                && v.causality == Causality::Output
+                && v.variability == Variability::Continuous
+        })
+        .collect();
+    let vrs: Vec<u32> = outputs.iter().map(|v| v.vr).collect();
+    let n = vrs.len();
+    let orders = vec![1; n];
+    let read = |what: &str| {
+        let (mut y, mut d) = (vec![f64::NAN; n], vec![f64::NAN; n]);
+        // SAFETY: a live instance; arrays of n.
+        unsafe {
+            assert_eq!(
+                (fmu.fmi2GetReal)(c, vrs.as_ptr(), n, y.as_mut_ptr()),
+                OK,
+                "{what}"
+            );
+            let st = (fmu.fmi2GetRealOutputDerivatives)(
+                c,
+                vrs.as_ptr(),
+                n,
+                orders.as_ptr(),
+                d.as_mut_ptr(),
+            );
+            assert_eq!(st, OK, "output derivatives {what}");
+        }
+        (y, d)
+    };
+    set_input_rates(fmu, c, rates);
+    let (y0, d0) = read("at the start of the step");
+    // SAFETY: a live instance.
+    assert_eq!(unsafe { (fmu.fmi2DoStep)(c, t, h, 1) }, OK, "step at {t} s");
+    let (y1, d1) = read("at the end of the step");
+    let mut worst = (0.0, "");
+    for (i, v) in outputs.iter().enumerate() {
+        let secant = (y1[i] - y0[i]) / h;
+        let mean = 0.5 * (d0[i] + d1[i]);
+        let floor = 1e-10 * y0[i].abs().max(y1[i].abs()).max(v.nominal) / h;
+        let err = (mean - secant).abs();
+        assert!(
+            err <= tol * secant.abs().max(mean.abs()) + floor,
+            "d{}/dt at {t} s: fmi2GetRealOutputDerivatives {} .. {} (mean {mean}) vs the step's \
+             difference quotient {secant}",
+            v.name,
+            d0[i],
+            d1[i]
+        );
+        let rel = err / secant.abs().max(mean.abs()).max(floor);
+        if rel >= worst.0 {
+            worst = (rel, v.name);
+        }
+    }
+    let still: Vec<(u32, f64)> = rates.iter().map(|&(vr, _)| (vr, 0.0)).collect();
+    set_input_rates(fmu, c, &still);
+    let (_, d_still) = read("with the ramps stopped");
+    let moved = (0..n).any(|i| (d_still[i] - d1[i]).abs() > 100.0 * tol * d1[i].abs());
+    assert!(
+        moved || !feedthrough,
+        "at {t} s the input ramps change no output derivative by more than {} relative: the \
+         point does not test their term",
+        100.0 * tol
+    );
+    format!(
+        "worst agreement of the output derivatives with a {h} s step: d{}/dt, {:.1e} relative",
+        worst.1, worst.0
+    )
 }

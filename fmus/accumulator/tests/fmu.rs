@@ -49,3 +49,39 @@ state_bytes_suite!(
     &[("q_in", 3e-4)],
     2000
 );
+
+/// `fmi2GetRealOutputDerivatives` against a 1 us step, through the C ABI (no output feeds
+/// through from an input: the derivatives follow the stored volume and the quadrature).
+/// `dq_dp` stays 0: its linearisation point is the start of each step, so the derivative at a
+/// communication point is the one of the step before, not of the step that follows.
+#[test]
+fn output_derivatives_match_a_short_step() {
+    use fmu_checks::OutputDerivativePoint as Point;
+    let points = [
+        Point {
+            name: "gas compressed, flows in and out",
+            start: &[
+                ("init.p", 5e6),
+                ("q_in", 2e-4),
+                ("q_out1", 1e-4),
+                ("q_out2", 0.5e-4),
+            ],
+            rates: &[("q_in", -2e-2), ("q_out1", 1e-2)],
+            warmup: (1e-3, 3),
+            feedthrough: false,
+        },
+        Point {
+            name: "below the precharge pressure",
+            start: &[
+                ("init.p", 0.5e6),
+                ("q_in", 1e-4),
+                ("q_out1", 0.2e-4),
+                ("q_out2", 0.1e-4),
+            ],
+            rates: &[("q_out2", 1e-2)],
+            warmup: (1e-3, 2),
+            feedthrough: false,
+        },
+    ];
+    fmu_checks::output_derivatives_at_points(&SUBJECT, &points, 1e-6, 1e-6);
+}

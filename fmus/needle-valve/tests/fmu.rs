@@ -47,3 +47,26 @@ state_bytes_suite!(
     &[("p_u", 4e6)],
     2000
 );
+
+/// `fmi2GetRealOutputDerivatives` against a 1 us step, through the C ABI.
+#[test]
+fn output_derivatives_match_a_short_step() {
+    use fmu_checks::OutputDerivativePoint as Point;
+    let points = [
+        Point {
+            name: "turbulent forward flow, opening and inlet pressure ramped",
+            start: &[("p_u", 2.1e6), ("p_d", 1.1e6), ("opening", 0.5)],
+            rates: &[("p_u", 2e8), ("p_d", -5e7), ("opening", 10.0)],
+            warmup: (1e-3, 3),
+            feedthrough: true,
+        },
+        Point {
+            name: "laminar reverse flow, closing",
+            start: &[("p_u", 1.0e6), ("p_d", 1.0005e6), ("opening", 0.3)],
+            rates: &[("p_u", 1e5), ("opening", -20.0)],
+            warmup: (1e-3, 2),
+            feedthrough: true,
+        },
+    ];
+    fmu_checks::output_derivatives_at_points(&SUBJECT, &points, 1e-6, 1e-6);
+}

@@ -48,3 +48,26 @@ state_bytes_suite!(
     &[("p", 12e6)],
     2000
 );
+
+/// `fmi2GetRealOutputDerivatives` against a 1 us step, through the C ABI.
+#[test]
+fn output_derivatives_match_a_short_step() {
+    use fmu_checks::OutputDerivativePoint as Point;
+    let points = [
+        Point {
+            name: "delivering below the relief setting, pressure and speed ramped",
+            start: &[("p", 14e6), ("n", 120.0)],
+            rates: &[("p", 1e9), ("n", 1e4)],
+            warmup: (1e-3, 3),
+            feedthrough: true,
+        },
+        Point {
+            name: "relief valve open, pressure falling",
+            start: &[("p", 23e6)],
+            rates: &[("p", -1e8), ("n", -2e3)],
+            warmup: (1e-3, 4),
+            feedthrough: true,
+        },
+    ];
+    fmu_checks::output_derivatives_at_points(&SUBJECT, &points, 1e-6, 1e-6);
+}
