@@ -1288,34 +1288,6 @@ fn cases() -> Vec<Case> {
             },
         ),
         case(
-            "fmi2GetRealOutputDerivatives overflowing (inlet curvature 1e300)",
-            Instantiated,
-            Error,
-            &[
-                "fmi2GetRealOutputDerivatives",
-                "q_u (order 1)",
-                "evaluates to NaN",
-            ],
-            |c| {
-                // The state the long API-sequence run found (seed 162199): steady at 5.36 MPa,
-                // one small step, then an absurd inlet curvature.
-                assert_eq!(c.f.setup(0.0), Status::Ok);
-                assert_eq!(
-                    c.f.set_real(&[vr("p_u")], &[5_359_278.765_163_653]),
-                    Status::Ok
-                );
-                assert_eq!(c.f.enter(), Status::Ok);
-                assert_eq!(c.f.exit(), Status::Ok);
-                assert_eq!(c.f.do_step(0.0, 1e-4), Status::Ok);
-                assert_eq!(c.f.set_input_derivative(vr("p_u"), 2, 1e300), Status::Ok);
-                let mut d = 0.0;
-                // SAFETY: live instance, one-element arrays.
-                st(unsafe {
-                    (lib().fmi2GetRealOutputDerivatives)(c.c(), &vr("q_u"), 1, &1, &mut d)
-                })
-            },
-        ),
-        case(
             "fmi2GetDirectionalDerivative dvKnown NaN",
             StepComplete,
             Error,

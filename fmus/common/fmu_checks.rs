@@ -59,7 +59,7 @@ macro_rules! rig_fmu_tests {
     };
 }
 
-const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
+pub const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
 
 /// The FMU crate under test.
 pub struct Subject {
@@ -111,7 +111,7 @@ impl Subject {
             .unwrap_or_else(|| panic!("{file} not found near {}", deps.display()))
     }
 
-    fn load(&self) -> LoadedFmu {
+    pub fn load(&self) -> LoadedFmu {
         LoadedFmu::load(&self.library()).expect("the FMU library loads and resolves all functions")
     }
 

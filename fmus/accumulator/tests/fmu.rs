@@ -85,3 +85,24 @@ fn output_derivatives_match_a_short_step() {
     ];
     fmu_checks::output_derivatives_at_points(&SUBJECT, &points, 1e-6, 1e-6);
 }
+
+/// A time derivative that overflows (an inflow of 1e300 m^3/s times `dp/dS`) is `fmi2Error`
+/// with a message naming the function, the output and the value, not infinity with `fmi2OK`.
+#[test]
+fn an_overflowing_output_derivative_is_refused() {
+    let fmu = SUBJECT.load();
+    let inst = fmu_checks::Instance::new(&fmu, SUBJECT.guid).expect("instantiates");
+    inst.enter_initialization();
+    let vr = |name: &str| SUBJECT.variables.iter().find(|v| v.name == name).unwrap().vr;
+    assert_eq!(inst.set_real(vr("q_in"), 1e300), fmu_checks::OK);
+    inst.exit_initialization();
+    let (p, mut d) = (vr("p"), f64::NAN);
+    // SAFETY: a live instance, one value each.
+    let st = unsafe { (fmu.fmi2GetRealOutputDerivatives)(inst.c, &p, 1, &1, &mut d) };
+    assert_eq!(st, fmi2_cs::sys::fmi2Status_fmi2Error, "d = {d}");
+    assert!(
+        inst.rec.has(&["fmi2GetRealOutputDerivatives", "p (order 1)", "evaluates to inf"]),
+        "{:?}",
+        inst.rec.all()
+    );
+}
