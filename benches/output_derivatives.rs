@@ -11,7 +11,7 @@ use std::hint::black_box;
 use std::process::Command;
 use std::time::Instant;
 
-use hybrid_model::{Causality, HybridModel, Variability, VarType};
+use hybrid_model::{Causality, HybridModel, VarType, Variability};
 use hydraulics::units::P_ATM;
 use pc_flow_control_valve::ValveFmu;
 use pc_flow_control_valve::model::equations::N_STATES;
@@ -38,7 +38,12 @@ fn point(name: &str) -> ValveFmu {
             Some(14e6),
             5e-4,
         ),
-        "resting" => (0.3e6, [("p_u", 1e8), ("p_d", -1e7), ("h_c", 0.01)], None, 1e-3),
+        "resting" => (
+            0.3e6,
+            [("p_u", 1e8), ("p_d", -1e7), ("h_c", 0.01)],
+            None,
+            1e-3,
+        ),
         other => panic!("unknown point {other}"),
     };
     let mut sim = ValveFmu::new();

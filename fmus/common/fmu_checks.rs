@@ -462,8 +462,8 @@ fn set_input_rates(fmu: &LoadedFmu, c: sys::fmi2Component, rates: &[(u32, f64)])
 /// to `tol` relative or `1e-10` of `max(|output|, nominal)` per step. With `ramps.1` (an output
 /// feeds through from a ramped input) the ramps must matter as well: with the input derivatives
 /// zero, some output's derivative changes by more than `100 tol` relative (so a derivative that
-/// ignored them would fail). Returns the worst output and its
-/// relative disagreement, as text.
+/// ignored them would fail). Returns the worst output and its relative disagreement, and the
+/// shortest time scale of an output, as text.
 pub fn output_derivatives_over_a_step(
     fmu: &LoadedFmu,
     c: sys::fmi2Component,
@@ -539,8 +539,21 @@ pub fn output_derivatives_over_a_step(
          point does not test their term",
         100.0 * tol
     );
+    // The shortest time scale |dy/dt| / |d2y/dt2| (the second derivative from the first
+    // derivatives at both ends of the step): what a second-order extrapolation term is measured
+    // against.
+    let (tau, fastest) = (0..n)
+        .filter(|&i| d1[i] != d0[i])
+        .map(|i| {
+            (
+                0.5 * (d0[i] + d1[i]).abs() * h / (d1[i] - d0[i]).abs(),
+                outputs[i].name,
+            )
+        })
+        .fold((f64::INFINITY, "-"), |a, b| if b.0 < a.0 { b } else { a });
     format!(
-        "worst agreement of the output derivatives with a {h} s step: d{}/dt, {:.1e} relative",
+        "worst agreement of the output derivatives with a {h} s step: d{}/dt, {:.1e} relative; \
+         shortest |dy/dt| / |d2y/dt2|: {tau:.2e} s ({fastest})",
         worst.1, worst.0
     )
 }

@@ -221,7 +221,9 @@ pub trait HybridModel<const N: usize>:
     /// Analytic partial derivatives of the Real outputs of [`outputs`](Self::outputs) at `at`
     /// in the current mode, one row per output through `emit(vr, row)` (outputs that are a
     /// state or a quadrature need none). Returns `false` (the default) to leave them to finite
-    /// differences. `fmi2GetDirectionalDerivative` of outputs by states and inputs uses them.
+    /// differences. `fmi2GetDirectionalDerivative` of outputs by states and inputs uses them,
+    /// and `fmi2GetRealOutputDerivatives` (the chain rule along the state and input
+    /// derivatives, unless [`explicit_time`](Self::explicit_time)).
     fn output_jacobian(
         &self,
         _at: &At<'_, N>,
@@ -230,7 +232,8 @@ pub trait HybridModel<const N: usize>:
         false
     }
 
-    /// Whether the derivatives depend on time other than through the inputs and states.
+    /// Whether the derivatives or the outputs depend on time other than through the inputs and
+    /// states (then output derivatives are central differences along time).
     fn explicit_time(&self) -> bool {
         false
     }

@@ -93,7 +93,14 @@ fn an_overflowing_output_derivative_is_refused() {
     let fmu = SUBJECT.load();
     let inst = fmu_checks::Instance::new(&fmu, SUBJECT.guid).expect("instantiates");
     inst.enter_initialization();
-    let vr = |name: &str| SUBJECT.variables.iter().find(|v| v.name == name).unwrap().vr;
+    let vr = |name: &str| {
+        SUBJECT
+            .variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap()
+            .vr
+    };
     assert_eq!(inst.set_real(vr("q_in"), 1e300), fmu_checks::OK);
     inst.exit_initialization();
     let (p, mut d) = (vr("p"), f64::NAN);
@@ -101,7 +108,11 @@ fn an_overflowing_output_derivative_is_refused() {
     let st = unsafe { (fmu.fmi2GetRealOutputDerivatives)(inst.c, &p, 1, &1, &mut d) };
     assert_eq!(st, fmi2_cs::sys::fmi2Status_fmi2Error, "d = {d}");
     assert!(
-        inst.rec.has(&["fmi2GetRealOutputDerivatives", "p (order 1)", "evaluates to inf"]),
+        inst.rec.has(&[
+            "fmi2GetRealOutputDerivatives",
+            "p (order 1)",
+            "evaluates to inf"
+        ]),
         "{:?}",
         inst.rec.all()
     );
