@@ -7,8 +7,10 @@
 //! installed, the instructions executed inside one `run_fig6` call of each method are counted
 //! with callgrind as well (exact and noise-free; `FIG6_CALLGRIND=0` skips them).
 
-use std::process::Command;
 use std::time::Instant;
+
+#[path = "common/callgrind.rs"]
+mod callgrind;
 
 use pc_flow_control_valve::model::scenario::{FIG6_Q0, Trace, run_fig6, valve_at_2_mpa};
 use pc_flow_control_valve::model::{Parameters, Variables};
@@ -77,23 +79,7 @@ fn method_params(name: &str) -> (Parameters, f64) {
 /// Instructions executed inside `run_fig6` for one run of `method`, by callgrind on this
 /// binary (`--one`), or `None` if valgrind is not usable.
 fn instructions(method: &str, comm: f64) -> Option<u64> {
-    let exe = std::env::current_exe().ok()?;
-    let out = Command::new("valgrind")
-        .args([
-            "--tool=callgrind",
-            "--callgrind-out-file=/dev/null",
-            "--toggle-collect=*run_fig6*",
-        ])
-        .arg(exe)
-        .args(["--one", method, &comm.to_string()])
-        .output()
-        .ok()?;
-    if !out.status.success() {
-        return None;
-    }
-    let err = String::from_utf8_lossy(&out.stderr);
-    let line = err.lines().find(|l| l.contains("Collected :"))?;
-    line.rsplit(':').next()?.trim().parse().ok()
+    callgrind::instructions("*run_fig6*", &["--one", method, &comm.to_string()])
 }
 
 fn main() {
@@ -105,11 +91,7 @@ fn main() {
         run_fig6(&p, h_c, comm).expect("Fig. 6 runs");
         return;
     }
-    let use_callgrind = std::env::var("FIG6_CALLGRIND").map_or(true, |v| v != "0")
-        && Command::new("valgrind")
-            .arg("--version")
-            .output()
-            .is_ok_and(|o| o.status.success());
+    let use_callgrind = callgrind::usable("FIG6_CALLGRIND");
     println!(
         "Fig. 6 scenario: inlet 2 -> 14 MPa at 0 ms, back at 15 ms, 30 ms, delta 30 um, 15 L/min"
     );

@@ -8,8 +8,10 @@
 //! noise-free; `OUTPUT_DERIVATIVES_CALLGRIND=0` skips them).
 
 use std::hint::black_box;
-use std::process::Command;
 use std::time::Instant;
+
+#[path = "common/callgrind.rs"]
+mod callgrind;
 
 use hybrid_model::{Causality, HybridModel, VarType, Variability};
 use hydraulics::units::P_ATM;
@@ -93,23 +95,7 @@ fn difference_pass(sim: &mut ValveFmu, vrs: &[(u32, &str)], out: &mut [f64]) {
 /// Instructions of one pass of `method` at `point`, by callgrind on this binary (`--one`), or
 /// `None` if valgrind is not usable.
 fn instructions(method: &str, point: &str) -> Option<u64> {
-    let exe = std::env::current_exe().ok()?;
-    let out = Command::new("valgrind")
-        .args([
-            "--tool=callgrind",
-            "--callgrind-out-file=/dev/null",
-            &format!("--toggle-collect=*{method}_pass*"),
-        ])
-        .arg(exe)
-        .args(["--one", method, point])
-        .output()
-        .ok()?;
-    if !out.status.success() {
-        return None;
-    }
-    let err = String::from_utf8_lossy(&out.stderr);
-    let line = err.lines().find(|l| l.contains("Collected :"))?;
-    line.rsplit(':').next()?.trim().parse().ok()
+    callgrind::instructions(&format!("*{method}_pass*"), &["--one", method, point])
 }
 
 fn main() {
@@ -125,11 +111,7 @@ fn main() {
         }
         return;
     }
-    let use_callgrind = std::env::var("OUTPUT_DERIVATIVES_CALLGRIND").map_or(true, |v| v != "0")
-        && Command::new("valgrind")
-            .arg("--version")
-            .output()
-            .is_ok_and(|o| o.status.success());
+    let use_callgrind = callgrind::usable("OUTPUT_DERIVATIVES_CALLGRIND");
     let n = vrs.len();
     println!("valve, {n} continuous Real outputs, one output derivative each per pass");
     for name in ["moving", "resting"] {

@@ -1125,14 +1125,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
                 "output derivative order {order} is not provided (maxOutputDerivativeOrder = 1)"
             ));
         }
-        if !self.is_initialized() {
-            return Err("output derivatives need an initialized model".to_owned());
-        }
-        let u = self.inputs();
-        let mut dy = [0.0; N];
-        let mut dq = [0.0; MAX_QUAD];
-        self.model
-            .derivatives(&self.point(&u), &mut dy, &mut dq[..M::N_QUAD]);
+        let (u, dy, dq) = self.motion()?;
         let (d, how) = match self.analytic_output_derivative(vr, &u, &dy, &dq) {
             Some(d) => (d, "chain rule along"),
             None => (
@@ -1154,7 +1147,14 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
     /// increment that moves every state and input by about 1e-6 of its nominal size: the path
     /// for a model without [`HybridModel::output_jacobian`] or with explicit time dependence,
     /// and a check of the analytic one.
-    pub fn output_derivative_by_difference(&mut self, vr: u32) -> ModelResult<f64> {
+    pub fn output_derivative_by_difference(&self, vr: u32) -> ModelResult<f64> {
+        let (u, dy, dq) = self.motion()?;
+        self.difference_output_derivative(vr, &u, &dy, &dq)
+    }
+
+    /// What output derivatives move along at the current point: the inputs, the state
+    /// derivatives and the quadrature integrands. Refused before initialization.
+    fn motion(&self) -> ModelResult<([f64; MAX_INPUTS], [f64; N], [f64; MAX_QUAD])> {
         if !self.is_initialized() {
             return Err("output derivatives need an initialized model".to_owned());
         }
@@ -1163,7 +1163,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         let mut dq = [0.0; MAX_QUAD];
         self.model
             .derivatives(&self.point(&u), &mut dy, &mut dq[..M::N_QUAD]);
-        self.difference_output_derivative(vr, &u, &dy, &dq)
+        Ok((u, dy, dq))
     }
 
     /// The chain rule of [`output_derivative`](Self::output_derivative) at inputs `u` with state
