@@ -452,7 +452,7 @@ fn output_derivatives_are_the_time_derivatives() {
     assert_eq!(moving.step(0.0, 5e-4), OK);
     assert_eq!(contact(&moving), 0, "the spool moves");
     check(&moving, &rates, 5e-4);
-    // Resting on the left stop (fully open): the inlet pressure too low to move the spool.
+    // On the left stop (fully open): the inlet pressure too low to move the spool.
     let rates = [("p_u", 1e8), ("p_d", -1e7), ("h_c", 0.01)];
     let resting =
         Instance::initialized("rest", 0.0, &[("p_u", 0.3e6 + ATM), ("solver.rtol", 1e-10)]);
