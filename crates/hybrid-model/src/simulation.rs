@@ -1201,9 +1201,8 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         if analytic { found } else { None }
     }
 
-    /// The central difference of [`output_derivative_by_difference`](
-    /// Self::output_derivative_by_difference) at inputs `u` with state derivatives `dy` and
-    /// quadrature integrands `dq` (the result may be non-finite).
+    /// The central difference of [`Self::output_derivative_by_difference`] at inputs `u` with
+    /// state derivatives `dy` and quadrature integrands `dq` (the result may be non-finite).
     fn difference_output_derivative(
         &self,
         vr: u32,
