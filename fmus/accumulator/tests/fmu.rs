@@ -49,3 +49,71 @@ state_bytes_suite!(
     &[("q_in", 3e-4)],
     2000
 );
+
+/// `fmi2GetRealOutputDerivatives` against a 1 us step, through the C ABI (no output feeds
+/// through from an input: the derivatives follow the stored volume and the quadrature).
+/// `dq_dp` stays 0: its linearisation point is the start of each step, so the derivative at a
+/// communication point is the one of the step before, not of the step that follows.
+#[test]
+fn output_derivatives_match_a_short_step() {
+    use fmu_checks::OutputDerivativePoint as Point;
+    let points = [
+        Point {
+            name: "gas compressed, flows in and out",
+            start: &[
+                ("init.p", 5e6),
+                ("q_in", 2e-4),
+                ("q_out1", 1e-4),
+                ("q_out2", 0.5e-4),
+            ],
+            rates: &[("q_in", -2e-2), ("q_out1", 1e-2)],
+            warmup: (1e-3, 3),
+            feedthrough: false,
+        },
+        Point {
+            name: "below the precharge pressure",
+            start: &[
+                ("init.p", 0.5e6),
+                ("q_in", 1e-4),
+                ("q_out1", 0.2e-4),
+                ("q_out2", 0.1e-4),
+            ],
+            rates: &[("q_out2", 1e-2)],
+            warmup: (1e-3, 2),
+            feedthrough: false,
+        },
+    ];
+    fmu_checks::output_derivatives_at_points(&SUBJECT, &points, 1e-6, 1e-6);
+}
+
+/// A time derivative that overflows (an inflow of 1e300 m^3/s times `dp/dS`) is `fmi2Error`
+/// with a message naming the function, the output and the value, not infinity with `fmi2OK`.
+#[test]
+fn an_overflowing_output_derivative_is_refused() {
+    let fmu = SUBJECT.load();
+    let inst = fmu_checks::Instance::new(&fmu, SUBJECT.guid).expect("instantiates");
+    inst.enter_initialization();
+    let vr = |name: &str| {
+        SUBJECT
+            .variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap()
+            .vr
+    };
+    assert_eq!(inst.set_real(vr("q_in"), 1e300), fmu_checks::OK);
+    inst.exit_initialization();
+    let (p, mut d) = (vr("p"), f64::NAN);
+    // SAFETY: a live instance, one value each.
+    let st = unsafe { (fmu.fmi2GetRealOutputDerivatives)(inst.c, &p, 1, &1, &mut d) };
+    assert_eq!(st, fmi2_cs::sys::fmi2Status_fmi2Error, "d = {d}");
+    assert!(
+        inst.rec.has(&[
+            "fmi2GetRealOutputDerivatives",
+            "p (order 1)",
+            "evaluates to inf"
+        ]),
+        "{:?}",
+        inst.rec.all()
+    );
+}
