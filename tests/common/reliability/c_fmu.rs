@@ -184,6 +184,8 @@ pub struct CFmu {
     _callbacks: Box<sys::fmi2CallbackFunctions>,
     /// The library that made the instance (frees it).
     owner: &'static LoadedFmu,
+    /// The interface type it was instantiated as.
+    pub fmu_type: sys::fmi2Type,
 }
 
 // SAFETY: an instance may be moved to another thread (the FMI standard only forbids
@@ -264,6 +266,7 @@ impl CFmu {
             rec,
             _callbacks: callbacks,
             owner: lib(),
+            fmu_type: args.fmu_type,
         })
     }
 
@@ -297,6 +300,27 @@ impl CFmu {
     pub fn setup(&self, start: f64) -> Status {
         // SAFETY: live instance.
         st(unsafe { (lib().fmi2SetupExperiment)(self.c, 0, 0.0, start, 0, 0.0) })
+    }
+
+    /// `fmi2SetupExperiment` with a tolerance and a stop time where given.
+    pub fn setup_experiment(
+        &self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Status {
+        let flag = |x: Option<f64>| i32::from(x.is_some());
+        // SAFETY: live instance.
+        st(unsafe {
+            (lib().fmi2SetupExperiment)(
+                self.c,
+                flag(tolerance),
+                tolerance.unwrap_or(0.0),
+                start,
+                flag(stop),
+                stop.unwrap_or(0.0),
+            )
+        })
     }
 
     /// `fmi2EnterInitializationMode`.
@@ -358,6 +382,32 @@ impl CFmu {
         // SAFETY: live instance, arrays of the given length.
         let s =
             unsafe { (lib().fmi2GetInteger)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+        (st(s), values)
+    }
+
+    /// `fmi2GetBoolean`.
+    pub fn get_boolean(&self, vrs: &[u32]) -> (Status, Vec<i32>) {
+        let mut values = vec![0; vrs.len()];
+        // SAFETY: live instance, arrays of the given length.
+        let s =
+            unsafe { (lib().fmi2GetBoolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+        (st(s), values)
+    }
+
+    /// `fmi2GetRealOutputDerivatives` of order `order` of `vrs`.
+    pub fn output_derivatives(&self, vrs: &[u32], order: i32) -> (Status, Vec<f64>) {
+        let orders = vec![order; vrs.len()];
+        let mut values = vec![f64::NAN; vrs.len()];
+        // SAFETY: live instance, arrays of the given length.
+        let s = unsafe {
+            (lib().fmi2GetRealOutputDerivatives)(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                orders.as_ptr(),
+                values.as_mut_ptr(),
+            )
+        };
         (st(s), values)
     }
 
