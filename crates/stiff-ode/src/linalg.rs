@@ -134,7 +134,45 @@ pub fn lu<T: Entry, const N: usize>(
     a: &mut [[T; N]; N],
     piv: &mut [usize; N],
 ) -> Result<(), Singular> {
+    lu_after_sparse(a, piv, &SparseLead::none())
+}
+
+/// The leading rows of a matrix that need no pivot search and update a single entry of each
+/// row below them: row `k < n` has, besides its diagonal, at most one nonzero entry, in column
+/// `col[k] >= n` (`col[k] == N`: none). In an iteration matrix `a I - J` these are the rows of a
+/// kinematic state (`dx/dt = v`: `J` has one entry) or of a state held constant (a spool at
+/// rest: `J` has none); their diagonal is `a` itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SparseLead<const N: usize> {
+    /// How many leading rows are sparse.
+    pub n: usize,
+    /// The column of the one off-diagonal entry of each sparse row (`N` if none).
+    pub col: [usize; N],
+}
+
+impl<const N: usize> SparseLead<N> {
+    /// No sparse leading rows: the dense factorisation.
+    pub const fn none() -> Self {
+        Self { n: 0, col: [N; N] }
+    }
+}
+
+/// [`lu`] of a matrix whose leading rows are sparse as `lead` says. Those rows pivot on their
+/// diagonal (it is the shift `a` of `a I - J`, never small next to the one entry it
+/// eliminates against) and update one entry of each row below; the trailing block is then
+/// factored with partial pivoting as in [`lu`]. The factors have the same layout as those of
+/// [`lu`] (`piv[k] = k` for the sparse rows), so [`solve_real`] and [`solve_complex`] apply.
+pub fn lu_after_sparse<T: Entry, const N: usize>(
+    a: &mut [[T; N]; N],
+    piv: &mut [usize; N],
+    lead: &SparseLead<N>,
+) -> Result<(), Singular> {
     for k in 0..N {
+        if k < lead.n {
+            eliminate_sparse_row(a, k, lead.col[k])?;
+            piv[k] = k;
+            continue;
+        }
         let mut p = k;
         let mut best = a[k][k].pivot_size();
         for i in 0..N {
@@ -165,6 +203,33 @@ pub fn lu<T: Entry, const N: usize>(
                         a[i][j] = a[i][j] - m * rowk[j];
                     }
                 }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Elimination step `k` on the sparse row `k` (one off-diagonal entry in column `col`, or
+/// none if `col == N`): pivot on the diagonal, one update per row below.
+#[inline(always)]
+fn eliminate_sparse_row<T: Entry, const N: usize>(
+    a: &mut [[T; N]; N],
+    k: usize,
+    col: usize,
+) -> Result<(), Singular> {
+    let d = a[k][k].pivot_size();
+    if d == 0.0 || !d.is_finite() {
+        return Err(Singular);
+    }
+    let inv = a[k][k].recip();
+    a[k][k] = inv;
+    let off = (col < N).then(|| a[k][col]);
+    for i in 0..N {
+        if i > k {
+            let m = a[i][k] * inv;
+            a[i][k] = m;
+            if let Some(u) = off {
+                a[i][col] = a[i][col] - m * u;
             }
         }
     }
@@ -315,6 +380,95 @@ mod tests {
         for i in 0..3 {
             assert!((re[i] - x[i].re).abs() < 1e-14 && (im[i] - x[i].im).abs() < 1e-14);
         }
+    }
+
+    /// `a x` for a complex matrix.
+    fn mul_complex<const N: usize>(a: &[[C64; N]; N], x: &[C64; N]) -> [C64; N] {
+        std::array::from_fn(|i| {
+            (0..N).fold(C64::default(), |s, j| {
+                let p = a[i][j] * x[j];
+                C64::new(s.re + p.re, s.im + p.im)
+            })
+        })
+    }
+
+    /// `shift I - J` for a 4x4 `J` whose row 0 is kinematic (`J[0][2] = 1`) and row 1 is zero
+    /// (a state held constant): the sparse leading rows of the valve's iteration matrices.
+    fn kinematic_matrix(shift: C64) -> [[C64; 4]; 4] {
+        let j = [
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [-4.5e6, 3.1e2, 6.8e2, 3.3e-3],
+            [-5.0e15, 8.0e4, -8.2e10, -2.7e5],
+        ];
+        std::array::from_fn(|r| {
+            std::array::from_fn(|c| {
+                let d = if r == c { shift } else { C64::default() };
+                C64::new(d.re - j[r][c], d.im)
+            })
+        })
+    }
+
+    #[test]
+    fn sparse_lead_solves_like_the_dense_factorisation() {
+        let lead = SparseLead {
+            n: 2,
+            col: [2, 4, 4, 4],
+        };
+        let x = [
+            C64::new(1e-6, -2e-6),
+            C64::new(0.5, 0.0),
+            C64::new(-3e-3, 1e-3),
+            C64::new(2e5, -7e4),
+        ];
+        for shift in [C64::new(3.6e4, 0.0), C64::new(2.7e6, 3.1e6)] {
+            let a = kinematic_matrix(shift);
+            let b = mul_complex(&a, &x);
+            let (mut fs, mut fd) = (a, a);
+            let (mut ps, mut pd) = ([0; 4], [0; 4]);
+            lu_after_sparse(&mut fs, &mut ps, &lead).unwrap();
+            lu(&mut fd, &mut pd).unwrap();
+            assert_eq!(&ps[..2], &[0, 1], "sparse rows pivot on their diagonal");
+            let solve = |f: &[[C64; 4]; 4], p: &[usize; 4]| {
+                let mut re = b.map(|v| v.re);
+                let mut im = b.map(|v| v.im);
+                solve_complex(f, p, &mut re, &mut im);
+                (re, im)
+            };
+            let (sr, si) = solve(&fs, &ps);
+            let (dr, di) = solve(&fd, &pd);
+            for i in 0..4 {
+                let size = x[i].abs1();
+                assert!((sr[i] - x[i].re).abs() + (si[i] - x[i].im).abs() < 1e-9 * size);
+                assert!((sr[i] - dr[i]).abs() + (si[i] - di[i]).abs() < 1e-9 * size);
+            }
+            if shift.im == 0.0 {
+                // the real factorisation of the same matrix
+                let ar = a.map(|row| row.map(|v| v.re));
+                let mut f = ar;
+                let mut p = [0; 4];
+                lu_after_sparse(&mut f, &mut p, &lead).unwrap();
+                let mut y = b.map(|v| v.re);
+                solve_real(&f, &p, &mut y);
+                let mut yd = b.map(|v| v.re);
+                let (mut g, mut q) = (ar, [0; 4]);
+                lu(&mut g, &mut q).unwrap();
+                solve_real(&g, &q, &mut yd);
+                for i in 0..4 {
+                    assert!(
+                        (y[i] - yd[i]).abs() < 1e-9 * yd[i].abs().max(1e-12),
+                        "{y:?} {yd:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn sparse_lead_with_a_zero_diagonal_is_singular() {
+        let mut a = [[0.0, 1.0], [2.0, 3.0]];
+        let lead = SparseLead { n: 1, col: [1, 2] };
+        assert_eq!(lu_after_sparse(&mut a, &mut [0; 2], &lead), Err(Singular));
     }
 
     #[test]

@@ -82,7 +82,7 @@ impl<const N: usize> Radau5<N> {
                 self.warm.gjac_valid = true;
             }
         }
-        self.warm.jac = jac;
+        self.warm.set_jac(jac);
         self.warm.jac_valid = true;
         self.warm.h_lu = 0.0;
         jac.iter().all(|r| all_finite(r))

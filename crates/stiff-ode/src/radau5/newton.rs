@@ -7,7 +7,7 @@
 use super::quadrature::QuadCtl;
 use super::{CallCtx, Point, Radau5, StepValues};
 use crate::checks::all_finite;
-use crate::linalg::{C64, lu, solve_complex, solve_real};
+use crate::linalg::{C64, SparseLead, lu_after_sparse, solve_complex, solve_real};
 use crate::radau_coeffs::RadauCoeffs;
 use crate::system::OdeSystem;
 
@@ -30,12 +30,17 @@ const QUAD_CARRY_DW: f64 = 0.1;
 
 /// LU factors of `gamma/h_lu I - J` and `(alpha + i beta)/h_lu I - J`; always
 /// consistent with `Warm::{jac, h_lu}` (recomputed deterministically).
+///
+/// Both matrices are factored with their rows and columns in the elimination order of the
+/// Jacobian's [`Structure`].
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Factors<const N: usize> {
     e1: [[f64; N]; N],
     p1: [usize; N],
     e2: [[C64; N]; N],
     p2: [usize; N],
+    /// The structure the matrices were factored with.
+    structure: Structure<N>,
 }
 
 impl<const N: usize> Factors<N> {
@@ -46,13 +51,129 @@ impl<const N: usize> Factors<N> {
             p1: [0; N],
             e2: [[C64::default(); N]; N],
             p2: [0; N],
+            structure: Structure::dense(),
         }
     }
 
     /// Solves `(gamma/h_lu I - J) x = b` in place.
+    #[inline]
     pub(super) fn solve_real(&self, b: &mut [f64; N]) {
-        solve_real(&self.e1, &self.p1, b);
+        if !self.structure.permuted {
+            return solve_real(&self.e1, &self.p1, b);
+        }
+        let mut x = self.gather(b);
+        solve_real(&self.e1, &self.p1, &mut x);
+        self.scatter(&x, b);
     }
+
+    /// Solves `((alpha + i beta)/h_lu I - J) x = re + i im` in place.
+    #[inline]
+    fn solve_complex(&self, re: &mut [f64; N], im: &mut [f64; N]) {
+        if !self.structure.permuted {
+            return solve_complex(&self.e2, &self.p2, re, im);
+        }
+        let (mut xr, mut xi) = (self.gather(re), self.gather(im));
+        solve_complex(&self.e2, &self.p2, &mut xr, &mut xi);
+        self.scatter(&xr, re);
+        self.scatter(&xi, im);
+    }
+
+    /// `v` in the order of the factors.
+    #[inline]
+    fn gather(&self, v: &[f64; N]) -> [f64; N] {
+        std::array::from_fn(|q| v[self.structure.order[q]])
+    }
+
+    /// `x`, in the order of the factors, back into `v`.
+    #[inline]
+    fn scatter(&self, x: &[f64; N], v: &mut [f64; N]) {
+        for q in 0..N {
+            v[self.structure.order[q]] = x[q];
+        }
+    }
+}
+
+/// The elimination order of the iteration matrices `c I - J` of one Jacobian `J`: first its
+/// [`sparse_rows`] by index, then the others. The first ones are the [`SparseLead`] of the
+/// permuted matrices.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Structure<const N: usize> {
+    /// `order[q]`: the row (and column) of `J` at position `q` of the factors.
+    order: [usize; N],
+    /// The sparse leading rows, in positions of `order`.
+    lead: SparseLead<N>,
+    /// `order` is not the identity.
+    permuted: bool,
+}
+
+impl<const N: usize> Structure<N> {
+    /// The identity order without sparse rows: right for any Jacobian.
+    fn dense() -> Self {
+        Self {
+            order: std::array::from_fn(|i| i),
+            lead: SparseLead::none(),
+            permuted: false,
+        }
+    }
+
+    /// The structure of `j`, whose [`sparse_rows`] are `rows`.
+    fn of(j: &[[f64; N]; N], rows: u64) -> Self {
+        let mut st = Self::dense();
+        if rows == 0 {
+            return st;
+        }
+        if rows & rows.wrapping_add(1) != 0 {
+            // not the first rows: move them to the front
+            let mut q = 0;
+            for want in [true, false] {
+                for r in 0..N {
+                    if (rows & (1 << r) != 0) == want {
+                        st.order[q] = r;
+                        q += 1;
+                    }
+                }
+            }
+            st.permuted = true;
+        }
+        st.lead.n = rows.count_ones() as usize;
+        for q in 0..st.lead.n {
+            let r = st.order[q];
+            if let Some(c) = (0..N).find(|&c| c != r && j[r][c] != 0.0) {
+                st.lead.col[q] = st.order.iter().position(|&o| o == c).unwrap_or(N);
+            }
+        }
+        st
+    }
+}
+
+/// The rows of `j` (bit `r` for row `r`) that are zero but for at most one entry off the
+/// diagonal, in a column that is not such a row itself: the kinematic row `dx/dt = v` of a
+/// moving spool, both rows of a spool at rest. None above 64 states.
+pub(super) fn sparse_rows<const N: usize>(j: &[[f64; N]; N]) -> u64 {
+    if N > 64 {
+        return 0;
+    }
+    // bit c of nz[r]: j[r][c] != 0
+    let mut nz = [0u64; N];
+    for r in 0..N {
+        for c in 0..N {
+            nz[r] |= u64::from(j[r][c] != 0.0) << c;
+        }
+    }
+    let mut sparse = 0u64;
+    for (r, &m) in nz.iter().enumerate() {
+        // no diagonal entry, at most one other
+        if m & (1 << r) == 0 && m & m.wrapping_sub(1) == 0 {
+            sparse |= 1 << r;
+        }
+    }
+    let mut rows = 0u64;
+    for (r, &m) in nz.iter().enumerate() {
+        if sparse & (1 << r) != 0 && m & sparse == 0 {
+            rows |= 1 << r;
+        }
+    }
+    rows
 }
 
 /// How hard a step attempt tries, from the history of the step it retries.
@@ -180,8 +301,8 @@ impl<const N: usize> Iteration<N> {
             r2[i] = tf(1) - (ah * w[1][i] - bh * w[2][i]);
             r3[i] = tf(2) - (bh * w[1][i] + ah * w[2][i]);
         }
-        solve_real(&fac.e1, &fac.p1, &mut r1);
-        solve_complex(&fac.e2, &fac.p2, &mut r2, &mut r3);
+        fac.solve_real(&mut r1);
+        fac.solve_complex(&mut r2, &mut r3);
         [r1, r2, r3]
     }
 
@@ -251,17 +372,32 @@ impl<const N: usize> Radau5<N> {
         let g = self.k.gamma / h;
         let (ar, ai) = (self.k.alpha / h, self.k.beta / h);
         let j = &self.warm.jac;
+        let st = Structure::of(j, self.warm.sparse_rows);
         let fac = &mut self.fac;
-        for r in 0..N {
-            for c in 0..N {
-                fac.e1[r][c] = -j[r][c];
-                fac.e2[r][c] = C64::new(-j[r][c], 0.0);
+        fac.structure = st;
+        if st.permuted {
+            for (r, &jr) in st.order.iter().enumerate() {
+                for (c, &jc) in st.order.iter().enumerate() {
+                    fac.e1[r][c] = -j[jr][jc];
+                    fac.e2[r][c] = C64::new(-j[jr][jc], 0.0);
+                }
             }
+        } else {
+            for r in 0..N {
+                for c in 0..N {
+                    fac.e1[r][c] = -j[r][c];
+                    fac.e2[r][c] = C64::new(-j[r][c], 0.0);
+                }
+            }
+        }
+        for r in 0..N {
             fac.e1[r][r] += g;
-            fac.e2[r][r] = C64::new(ar - j[r][r], ai);
+            fac.e2[r][r].re += ar;
+            fac.e2[r][r].im = ai;
         }
         self.stats.lu_decomps += 1;
-        let ok = lu(&mut fac.e1, &mut fac.p1).is_ok() && lu(&mut fac.e2, &mut fac.p2).is_ok();
+        let ok = lu_after_sparse(&mut fac.e1, &mut fac.p1, &st.lead).is_ok()
+            && lu_after_sparse(&mut fac.e2, &mut fac.p2, &st.lead).is_ok();
         self.warm.h_lu = if ok { h } else { 0.0 };
         ok
     }
@@ -389,5 +525,116 @@ impl<const N: usize> Radau5<N> {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Settings;
+
+    /// A spool's rows `[x, v]` and a chamber pressure `p`, in the order `idx` gives them
+    /// (`idx[0]`: the index of `x`, and so on); `moving` selects `dx/dt = v` or a spool at rest.
+    fn spool_jacobian(idx: [usize; 3], moving: bool) -> [[f64; 3]; 3] {
+        let [x, v, p] = idx;
+        let mut j = [[0.0; 3]; 3];
+        if moving {
+            j[x][v] = 1.0;
+            j[v][x] = -4.5e6;
+            j[v][v] = 6.8e2;
+            j[v][p] = 3.3e-3;
+        }
+        j[p][x] = -5.0e15;
+        j[p][v] = -8.2e10;
+        j[p][p] = -2.7e5;
+        j
+    }
+
+    #[test]
+    fn sparse_rows_are_kinematic_or_held_rows() {
+        assert_eq!(sparse_rows(&spool_jacobian([0, 1, 2], true)), 0b001);
+        assert_eq!(sparse_rows(&spool_jacobian([2, 0, 1], true)), 0b100);
+        assert_eq!(sparse_rows(&spool_jacobian([0, 1, 2], false)), 0b011);
+        // x' = v, v' = -x: each row points at the other, so neither leads
+        assert_eq!(sparse_rows(&[[0.0, 1.0], [-1.0, 0.0]]), 0);
+        // a diagonal entry makes a row dense
+        assert_eq!(sparse_rows(&[[1.0, 1.0], [2.0, 3.0]]), 0);
+    }
+
+    #[test]
+    fn structure_puts_sparse_rows_first() {
+        let j = spool_jacobian([2, 0, 1], true);
+        let st = Structure::of(&j, sparse_rows(&j));
+        assert_eq!(st.order, [2, 0, 1]);
+        assert!(st.permuted);
+        assert_eq!(st.lead.n, 1);
+        // the one entry of row x is in column v, at position 1 of the order
+        assert_eq!(st.lead.col[0], 1);
+        let at_rest = spool_jacobian([0, 1, 2], false);
+        let st = Structure::of(&at_rest, sparse_rows(&at_rest));
+        assert_eq!((st.order, st.lead.n, st.permuted), ([0, 1, 2], 2, false));
+        assert_eq!(&st.lead.col[..2], &[3, 3]);
+    }
+
+    /// The componentwise backward error of `x` as a solution of `m x = b`:
+    /// `max_i |m x - b|_i / (|m| |x| + |b|)_i`.
+    fn backward_error<const N: usize>(m: &[[C64; N]; N], x: &[C64; N], b: &[C64; N]) -> f64 {
+        (0..N)
+            .map(|i| {
+                let (mut r, mut size) = (C64::new(-b[i].re, -b[i].im), b[i].abs1());
+                for j in 0..N {
+                    let p = m[i][j] * x[j];
+                    r = C64::new(r.re + p.re, r.im + p.im);
+                    size += m[i][j].abs1() * x[j].abs1();
+                }
+                r.abs1() / size
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Solves `(gamma/h I - J) x = b` and the complex system with the factors of `j` and
+    /// checks the solutions' backward errors against the unfactored matrices.
+    fn check_factors(j: [[f64; 3]; 3], h: f64) {
+        let mut s = Radau5::<3>::new(Settings::default());
+        s.warm.set_jac(j);
+        assert!(s.decompose(h));
+        let shifted = |d: C64| -> [[C64; 3]; 3] {
+            std::array::from_fn(|r| {
+                std::array::from_fn(|c| {
+                    let on = if r == c { d } else { C64::default() };
+                    C64::new(on.re - j[r][c], on.im)
+                })
+            })
+        };
+        let real = shifted(C64::new(s.k.gamma / h, 0.0));
+        let complex = shifted(C64::new(s.k.alpha / h, s.k.beta / h));
+        let (b, bi) = ([1e-7, -2e-4, 3e3], [2e-6, 5e-3, -1e2]);
+        let mut x = b;
+        s.fac.solve_real(&mut x);
+        let (mut re, mut im) = (b, bi);
+        s.fac.solve_complex(&mut re, &mut im);
+        let c = |re: [f64; 3], im: [f64; 3]| -> [C64; 3] {
+            std::array::from_fn(|i| C64::new(re[i], im[i]))
+        };
+        let e_real = backward_error(&real, &c(x, [0.0; 3]), &c(b, [0.0; 3]));
+        let e_complex = backward_error(&complex, &c(re, im), &c(b, bi));
+        // The sparse rows pivot on the shift, not on the largest entry of their column: on
+        // these matrices, whose entries span 20 decades, the backward error reaches 3.3e-10
+        // (the dense factorisation with partial pivoting: 1.5e-14). The simplified Newton
+        // iteration stops at updates of 1e-3 tolerance units and the error estimate needs a
+        // few digits, so neither can see this.
+        assert!(
+            e_real < 1e-9 && e_complex < 1e-9,
+            "{e_real:e} {e_complex:e} at h {h:e}"
+        );
+    }
+
+    #[test]
+    fn factors_with_sparse_rows_solve_in_the_original_order() {
+        for h in [1e-8, 1e-5, 1e-3] {
+            check_factors(spool_jacobian([0, 1, 2], true), h);
+            check_factors(spool_jacobian([2, 0, 1], true), h);
+            check_factors(spool_jacobian([1, 2, 0], false), h);
+        }
     }
 }

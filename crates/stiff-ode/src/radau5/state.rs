@@ -1,6 +1,7 @@
 //! The Radau5 state carried between steps and between `integrate` calls
 //! (the warm start), and its word format for `save_warm`/`restore_warm`.
 
+use super::newton::sparse_rows;
 use crate::system::{MAX_KEY, MAX_QUAD};
 use crate::types::SolverError;
 use crate::warm::{WordReader, WordWriter, Words};
@@ -13,8 +14,10 @@ const MAGIC: u64 = 0x5241_4441_5535_0002;
 pub(super) struct Warm<const N: usize> {
     /// Step size proposed for the next step (`0` = unknown).
     pub(super) h: f64,
-    /// Jacobian `df/dy` (valid if `jac_valid`).
+    /// Jacobian `df/dy` (valid if `jac_valid`); set with [`set_jac`](Self::set_jac).
     pub(super) jac: [[f64; N]; N],
+    /// The [`sparse_rows`] of `jac` (derived from it, not saved).
+    pub(super) sparse_rows: u64,
     pub(super) jac_valid: bool,
     /// Recompute the Jacobian at the next step start.
     pub(super) need_jac: bool,
@@ -79,6 +82,7 @@ impl<const N: usize> Warm<N> {
         Self {
             h: 0.0,
             jac: [[0.0; N]; N],
+            sparse_rows: 0,
             jac_valid: false,
             need_jac: false,
             h_lu: 0.0,
@@ -110,6 +114,12 @@ impl<const N: usize> Warm<N> {
             g_end: [0.0; MAX_QUAD],
             f_end_valid: false,
         }
+    }
+
+    /// Takes `jac` as the Jacobian, with its structure.
+    pub(super) fn set_jac(&mut self, jac: [[f64; N]; N]) {
+        self.jac = jac;
+        self.sparse_rows = sparse_rows(&jac);
     }
 
     /// Forgets everything that depends on the rhs (after an event) but keeps
@@ -184,6 +194,7 @@ impl<const N: usize> Warm<N> {
         let mut w = Warm::new();
         w.words(&mut r)?;
         r.finish()?;
+        w.sparse_rows = sparse_rows(&w.jac);
         if w.pend && !(w.cont_valid && w.cont_h > 0.0) {
             return Err(SolverError::BadWarmState("pending step without polynomial"));
         }
