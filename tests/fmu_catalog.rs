@@ -320,7 +320,13 @@ fn recipe(name: &str, iface: Iface) -> &'static Recipe {
         },
         other => panic!("no recipe {other}"),
     };
-    Box::leak(Box::new(r))
+    // Kept reachable from a static, so that memcheck does not count it as lost.
+    static KEPT: std::sync::Mutex<Vec<&'static Recipe>> = std::sync::Mutex::new(Vec::new());
+    let r: &'static Recipe = Box::leak(Box::new(r));
+    KEPT.lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+        .push(r);
+    r
 }
 
 /// An instance driven into a state, with states saved on the way for the consistency check.
