@@ -240,6 +240,7 @@ impl RadauCoeffs {
     /// these weights are consistent with the state's dense output (a linear
     /// invariant of the ODE holds between them exactly, as at step ends); at
     /// `theta = 1` they are the Radau weights `b`.
+    #[inline]
     pub fn stage_weights(&self, theta: f64) -> [f64; 3] {
         horner_integrals(&self.lag3_int, theta)
     }
@@ -247,6 +248,7 @@ impl RadauCoeffs {
     /// `int_0^theta l_i(s) ds` for the Lagrange basis on `(0, c1, c2, 1)`:
     /// weights of the integrands at those nodes for the integral over the
     /// first `theta` of a step.
+    #[inline]
     pub fn quad_weights(&self, theta: f64) -> [f64; 4] {
         horner_integrals(&self.lag_int, theta)
     }
