@@ -19,6 +19,7 @@ const SAFETY: f64 = 1.0;
 /// The classical proposal for the error norm `err` of a step that took
 /// `newt` Newton iterations: `ratio = h / h_new` from `err^(1/4)` with the
 /// safety factor, and `quot`, the same limited to `[1/FAC_INC, FAC_DEC]`.
+#[inline]
 fn proposal(err: f64, newt: u32, max_newton_iters: u32) -> (f64, f64) {
     let fac = SAFETY
         .min(SAFETY * f64::from(2 * max_newton_iters + 1) / f64::from(2 * max_newton_iters + newt));
