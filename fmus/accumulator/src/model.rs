@@ -43,7 +43,12 @@
 //!   samples its pressure `p_0` (with `dq_dp > 0`); over the step the derivative carries the
 //!   term `- dq_dp (p - p_0)`, integrated with the L-stable Radau IIA method of `stiff-ode`
 //!   (error weights on `S` of the line's volume per 0.1 MPa). A step at whose end the pressure
-//!   would be zero or below is refused ([`HybridModel::check`]).
+//!   would be zero or below is refused ([`HybridModel::check`]). Between steps the derivative,
+//!   and with it `fmi2GetRealOutputDerivatives`, keeps the last step's `p_0`: the outflows the
+//!   valves report at the new pressure are `q_out1 + q_out2 + dq_dp (p - p_0)` to first order,
+//!   so a master that extrapolates `p` into the next step, where it passes those outflows, follows
+//!   the coupled slope. Sampling `p_0` at the communication point instead would give the slope of
+//!   held outflows, which the next step does not have once the master updates them.
 //!
 //! `p(S)` is inverted with Newton's method in `u = (p_pre / p)^(1/n)`, where `S` is convex and
 //! decreasing, from a starting point left of the root (monotone convergence).
