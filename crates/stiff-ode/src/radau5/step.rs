@@ -198,8 +198,8 @@ impl<const N: usize> Radau5<N> {
             end: plan.end,
         };
         let loc = {
-            let (cont, c) = (self.warm.cont, self.k.c);
-            let dense = |tt: f64, out: &mut [f64; N]| eval_cont(&cont, &c, (tt - t) / h, out);
+            let (cont, c) = (&self.warm.cont, &self.k.c);
+            let dense = |tt: f64, out: &mut [f64; N]| eval_cont(cont, c, (tt - t) / h, out);
             let rtol_t = self.settings.event_time_rtol;
             pr.events.check(sys, t, t1, &acc.y1, dense, rtol_t)
         };
