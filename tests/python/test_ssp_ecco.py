@@ -29,10 +29,14 @@ def test_ecco_runs_the_scenario_stably_with_adaptive_steps(comparison):
     assert d["t"][-1] >= Scenario().t_end
     steps = np.diff(d["t"])
     assert steps.min() < 0.5 * steps.max()  # adaptive
-    # Physical throughout, and it ends where the reference ends (the pump's ripple included).
+    # Physical throughout, and it ends where the reference ends (the pump's ripple included):
+    # over the last 2 ms, not at the last point alone, where the ripple (about 180 kPa peak to
+    # peak) turns a shift of the adaptive step sequence into several kPa.
     assert np.all(d["p"] > P_ATM_PA) and np.all(d["p"] < 25e6)
     ref = runs["reference"]
-    assert abs(d["p"][-1] - np.interp(d["t"][-1], ref["t"], ref["p"])) < 10e3
+    end = d["t"] >= d["t"][-1] - 2e-3
+    err = d["p"][end] - np.interp(d["t"][end], ref["t"], ref["p"])
+    assert np.sqrt(np.mean(err**2)) < 10e3
 
 
 def test_ecco_is_as_accurate_as_a_fixed_step_with_fewer_steps(comparison):
