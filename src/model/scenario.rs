@@ -96,11 +96,14 @@ pub fn h_c_for_reference_flow(p: &Parameters, q: f64) -> Option<f64> {
 /// atmosphere, from the steady state at `h_c`) in communication steps of `comm_step_s`.
 pub fn run_fig6(p: &Parameters, h_c: f64, comm_step_s: f64) -> Result<(Trace, Valve), SimError> {
     let (mut valve, u0) = valve_at_2_mpa(*p, h_c)?;
-    let mut trace = Trace {
-        t: vec![0.0],
-        out: vec![valve.outputs()],
-    };
     let n = (FIG6_T_END / comm_step_s).round() as usize;
+    // Sized once: growing by reallocation would copy the samples again.
+    let mut trace = Trace {
+        t: Vec::with_capacity(n + 1),
+        out: Vec::with_capacity(n + 1),
+    };
+    trace.t.push(0.0);
+    trace.out.push(valve.outputs());
     for k in 0..n {
         let t = k as f64 * comm_step_s;
         let p_u = if t < FIG6_T_FALL - 0.5 * comm_step_s {
