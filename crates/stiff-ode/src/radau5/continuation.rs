@@ -77,6 +77,18 @@ impl<const N: usize> Answered<N> {
     }
 }
 
+/// `a[i] == b[i]` for every `i < n`: `==` on `f64` element by element, without stopping at
+/// the first difference (constant trip count, so the compiler compares several at once; a
+/// call that continues the previous one compares all of them anyway).
+#[inline]
+fn all_equal<const M: usize>(a: &[f64; M], b: &[f64; M], n: usize) -> bool {
+    let mut eq = true;
+    for i in 0..M {
+        eq &= i >= n || a[i] == b[i];
+    }
+    eq
+}
+
 impl<const N: usize> Radau5<N> {
     /// How a call from `(t0, y, quad)` relates to the previous one.
     pub(super) fn call_link<S: OdeSystem<N> + ?Sized>(
@@ -94,9 +106,9 @@ impl<const N: usize> Radau5<N> {
         let w = &self.warm;
         if w.ret_valid
             && w.ret_t == t0
-            && w.key == key
-            && w.ret_y == *y
-            && w.ret_q[..nq] == quad[..nq]
+            && all_equal(&w.key, &key, MAX_KEY)
+            && all_equal(&w.ret_y, y, N)
+            && all_equal(&w.ret_q, quad, nq)
         {
             CallLink::Continue
         } else {
