@@ -475,10 +475,7 @@ impl<M: HybridModel<N>, const N: usize> OdeSystem<N> for Ode<'_, M, N> {
     }
 
     fn time_invariant(&self) -> bool {
-        !self.model.explicit_time()
-            && self.rates[..Self::N_U]
-                .iter()
-                .all(|r| r[0] == 0.0 && r[1] == 0.0)
+        !self.model.explicit_time() && self.still
     }
 }
 
@@ -705,8 +702,8 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
     /// Refuses a step along which an input, moved along its derivatives, would leave its
     /// declared `[min, max]`: checks the end of the step and, for a second derivative, the
     /// extremum inside it.
-    fn check_input_ramps(&self, h_s: f64) -> Result<(), String> {
-        if !self.inputs_move() {
+    fn check_input_ramps(&self, h_s: f64, moving: bool) -> Result<(), String> {
+        if !moving {
             return Ok(());
         }
         let u = self.inputs();
@@ -762,7 +759,10 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
                 "the step {h_s} s must be positive and finite"
             )));
         }
-        self.check_input_ramps(h_s).map_err(StepError::Refused)?;
+        // A step changes no rate: whether inputs move holds for the whole step.
+        let moving = self.inputs_move();
+        self.check_input_ramps(h_s, moving)
+            .map_err(StepError::Refused)?;
         // Everything a step changes, copied without allocating (of the integrator only what
         // a rollback needs, see Solver::begin_step). A step changes neither z_accepted nor
         // the inputs' rates.
@@ -771,7 +771,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         if let Some(s) = self.solver.as_mut() {
             s.begin_step(&mut self.undo);
         }
-        let result = self.step_inner(h_s);
+        let result = self.step_inner(h_s, moving);
         if result.is_err() {
             self.model.restore_step_undo(&self.undo_model);
             (self.t, self.y, self.quad, self.t_accepted) = (t, y, quad, t_accepted);
@@ -784,7 +784,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         result
     }
 
-    fn step_inner(&mut self, h_s: f64) -> Result<(), StepError> {
+    fn step_inner(&mut self, h_s: f64, moving: bool) -> Result<(), StepError> {
         self.switches.clear();
         let nz = Self::n_z();
         // The inputs as the model holds them (a discrete update does not change them).
@@ -807,7 +807,6 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
         }
         let tol = TIME_EVENT_TOLERANCE * t_end.abs().max(h_s);
         // Inputs that do not move hold their values: nothing to write back.
-        let moving = self.inputs_move();
         let mut t = t0;
         let mut held = u0;
         while t < t_end {
@@ -903,9 +902,12 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
 
     /// Whether any input moves along derivatives in a step.
     fn inputs_move(&self) -> bool {
-        self.rates[..Self::N_U]
-            .iter()
-            .any(|r| r[0] != 0.0 || r[1] != 0.0)
+        // every rate tested, without a branch per rate (a handful of inputs)
+        let mut moving = false;
+        for r in &self.rates[..Self::N_U] {
+            moving |= (r[0] != 0.0) | (r[1] != 0.0);
+        }
+        moving
     }
 
     // ---------------------------------------------------------------- Model Exchange
