@@ -258,8 +258,11 @@ impl ValveModel {
     }
 }
 
+/// Refuses inputs the valve cannot take (non-finite, a negative absolute pressure, the
+/// needle beyond its travel). Inlined: the common case costs a few comparisons at the
+/// caller; the messages are built out of line.
+#[inline(always)]
 fn check_inputs(u: &InputValues, g: &Geometry) -> Result<(), String> {
-    // The common case first, without building the messages (once per step).
     if u.p_u >= 0.0
         && u.p_d >= 0.0
         && u.h_c >= 0.0
@@ -269,6 +272,13 @@ fn check_inputs(u: &InputValues, g: &Geometry) -> Result<(), String> {
     {
         return Ok(());
     }
+    refusal(u, g)
+}
+
+/// Why [`check_inputs`] refuses `u`.
+#[cold]
+#[inline(never)]
+fn refusal(u: &InputValues, g: &Geometry) -> Result<(), String> {
     for (name, v) in [("p_u", u.p_u), ("p_d", u.p_d), ("h_c", u.h_c)] {
         if !v.is_finite() {
             return Err(format!("{name} = {v} is not finite"));
