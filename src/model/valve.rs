@@ -239,6 +239,35 @@ impl ValveModel {
         self.mode.cavitating[i] = !self.mode.cavitating[i];
     }
 
+    /// [`HybridModel::update`] beyond its inlined common case: the fired events, or a
+    /// resting spool to settle.
+    fn update_events(
+        &mut self,
+        u: &[f64],
+        y: &mut [f64; N_STATES],
+        fired: &[bool],
+    ) -> ModelResult<bool> {
+        let Some(geo) = self.geo.as_ref() else {
+            return Err("the valve is not initialized".to_owned());
+        };
+        let g = *geo;
+        let u = Self::inputs_of(u);
+        let before = *y;
+        let fired_slot = |i: usize| fired.get(i).copied().unwrap_or(false);
+        if !fired.iter().any(|&f| f) {
+            self.settle_contact(&g, &u, y);
+        }
+        if let Some(slot) = (0..CONTACT_SLOTS).find(|&s| fired_slot(s)) {
+            self.contact_event(&g, &u, y, slot);
+        }
+        for i in 0..3 {
+            if fired_slot(CONTACT_SLOTS + i) && self.vars.params.model.chamber_cavitation {
+                self.cavitation_event(&g, y, i);
+            }
+        }
+        Ok(*y != before)
+    }
+
     /// Puts a resting spool in motion when the inputs already push it past its break-away
     /// force (inputs that jumped between steps cross the threshold at the step's start,
     /// where no event function sees a sign change).
@@ -519,6 +548,7 @@ impl HybridModel<N_STATES> for ValveModel {
 
     /// The fired contact slot (the first, if several) and every fired chamber; with none
     /// fired, a resting spool that the inputs push past break-away starts moving.
+    #[inline]
     fn update(
         &mut self,
         _t_s: f64,
@@ -526,29 +556,15 @@ impl HybridModel<N_STATES> for ValveModel {
         y: &mut [f64; N_STATES],
         fired: &[bool],
     ) -> ModelResult<bool> {
-        let Some(geo) = self.geo.as_ref() else {
-            return Err("the valve is not initialized".to_owned());
-        };
-        if !self.mode.contact.is_resting() && !fired.iter().any(|&f| f) {
-            // nothing fired and nothing to settle: a moving spool stays as it is
+        // Inlined for the common case at every step start: nothing fired and nothing to
+        // settle, a moving spool stays as it is.
+        if self.geo.is_some()
+            && !self.mode.contact.is_resting()
+            && !fired.iter().fold(false, |any, &f| any | f)
+        {
             return Ok(false);
         }
-        let g = *geo;
-        let u = Self::inputs_of(u);
-        let before = *y;
-        let fired_slot = |i: usize| fired.get(i).copied().unwrap_or(false);
-        if !fired.iter().any(|&f| f) {
-            self.settle_contact(&g, &u, y);
-        }
-        if let Some(slot) = (0..CONTACT_SLOTS).find(|&s| fired_slot(s)) {
-            self.contact_event(&g, &u, y, slot);
-        }
-        for i in 0..3 {
-            if fired_slot(CONTACT_SLOTS + i) && self.vars.params.model.chamber_cavitation {
-                self.cavitation_event(&g, y, i);
-            }
-        }
-        Ok(*y != before)
+        self.update_events(u, y, fired)
     }
 
     fn mode(&self) -> Mode {
@@ -627,6 +643,7 @@ impl HybridModel<N_STATES> for ValveModel {
 
     /// Refuses a step at whose end the inputs leave what the valve can take (the needle
     /// opening beyond its travel, a negative absolute pressure).
+    #[inline]
     fn begin_step(&mut self, at: &At<'_, N_STATES>, _h_s: f64) -> ModelResult<()> {
         let Some(g) = &self.geo else {
             return Err("the valve is not initialized".to_owned());
