@@ -50,18 +50,17 @@ impl<const N: usize> Default for Answered<N> {
 }
 
 impl<const N: usize> Answered<N> {
-    /// The record of `warm` and `stats` before an answer.
-    pub(super) fn of(w: &Warm<N>, stats: &Stats) -> Self {
-        Self {
-            pend: w.pend,
-            f_end_valid: w.f_end_valid,
-            ret_valid: w.ret_valid,
-            ret_t: w.ret_t,
-            ret_y: w.ret_y,
-            ret_q: w.ret_q,
-            key: w.key,
-            interpolated: stats.interpolated,
-        }
+    /// Records `warm` and `stats` before an answer (field by field into the record kept in
+    /// the solver: building a record and moving it there copied it twice).
+    pub(super) fn record(&mut self, w: &Warm<N>, stats: &Stats) {
+        self.pend = w.pend;
+        self.f_end_valid = w.f_end_valid;
+        self.ret_valid = w.ret_valid;
+        self.ret_t = w.ret_t;
+        self.ret_y = w.ret_y;
+        self.ret_q = w.ret_q;
+        self.key = w.key;
+        self.interpolated = stats.interpolated;
     }
 
     /// Puts those fields back.

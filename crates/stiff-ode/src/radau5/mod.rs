@@ -443,7 +443,7 @@ impl<const N: usize> Integrator<N> for Radau5<N> {
         let link = self.call_link(sys, t0, y, quad, nq);
         if self.inside_pending_step(link, t_end) {
             // (this cannot fail: saved only for undo_last_call)
-            self.undo.answered = Answered::of(&self.warm, &self.stats);
+            self.undo.answered.record(&self.warm, &self.stats);
             self.undo.kind = UndoKind::Answered;
             self.interpolate_pending(t_end, y, quad, nq);
             let mut rep = StepReport::start(t0);
