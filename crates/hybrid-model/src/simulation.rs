@@ -735,6 +735,7 @@ impl<M: HybridModel<N>, const N: usize> Simulation<M, N> {
 
     /// The discrete update at the current point with nothing fired (inputs set since the
     /// last step, a time event), recorded in the switch log.
+    #[inline]
     fn settle(&mut self, u: &[f64; MAX_INPUTS], fired: &[bool]) -> ModelResult<bool> {
         let before = self.model.mode();
         let changed = self
