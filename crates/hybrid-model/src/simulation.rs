@@ -458,6 +458,7 @@ impl<M: HybridModel<N>, const N: usize> OdeSystem<N> for Ode<'_, M, N> {
         true
     }
 
+    #[inline]
     fn continuation_key(&self, t: f64, key: &mut [f64; MAX_KEY]) -> bool {
         let n = Self::N_U;
         if 3 * n + 1 > MAX_KEY {
