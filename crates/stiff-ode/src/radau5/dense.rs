@@ -50,6 +50,7 @@ impl<const N: usize> Radau5<N> {
     /// State and quadratures at `t` inside the pending step, from its dense
     /// outputs (collocation polynomial; the quadratic through the stage
     /// integrands, integrated exactly).
+    #[inline(always)]
     pub(super) fn pending_output(
         &self,
         t: f64,
