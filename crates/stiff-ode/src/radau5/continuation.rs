@@ -50,18 +50,17 @@ impl<const N: usize> Default for Answered<N> {
 }
 
 impl<const N: usize> Answered<N> {
-    /// The record of `warm` and `stats` before an answer.
-    pub(super) fn of(w: &Warm<N>, stats: &Stats) -> Self {
-        Self {
-            pend: w.pend,
-            f_end_valid: w.f_end_valid,
-            ret_valid: w.ret_valid,
-            ret_t: w.ret_t,
-            ret_y: w.ret_y,
-            ret_q: w.ret_q,
-            key: w.key,
-            interpolated: stats.interpolated,
-        }
+    /// Records `warm` and `stats` before an answer (field by field into the record kept in
+    /// the solver: building a record and moving it there copied it twice).
+    pub(super) fn record(&mut self, w: &Warm<N>, stats: &Stats) {
+        self.pend = w.pend;
+        self.f_end_valid = w.f_end_valid;
+        self.ret_valid = w.ret_valid;
+        self.ret_t = w.ret_t;
+        self.ret_y = w.ret_y;
+        self.ret_q = w.ret_q;
+        self.key = w.key;
+        self.interpolated = stats.interpolated;
     }
 
     /// Puts those fields back.
@@ -75,6 +74,18 @@ impl<const N: usize> Answered<N> {
         w.key = self.key;
         stats.interpolated = self.interpolated;
     }
+}
+
+/// `a[i] == b[i]` for every `i < n`: `==` on `f64` element by element, without stopping at
+/// the first difference (constant trip count, so the compiler compares several at once; a
+/// call that continues the previous one compares all of them anyway).
+#[inline]
+fn all_equal<const M: usize>(a: &[f64; M], b: &[f64; M], n: usize) -> bool {
+    let mut eq = true;
+    for i in 0..M {
+        eq &= i >= n || a[i] == b[i];
+    }
+    eq
 }
 
 impl<const N: usize> Radau5<N> {
@@ -94,9 +105,9 @@ impl<const N: usize> Radau5<N> {
         let w = &self.warm;
         if w.ret_valid
             && w.ret_t == t0
-            && w.key == key
-            && w.ret_y == *y
-            && w.ret_q[..nq] == quad[..nq]
+            && all_equal(&w.key, &key, MAX_KEY)
+            && all_equal(&w.ret_y, y, N)
+            && all_equal(&w.ret_q, quad, nq)
         {
             CallLink::Continue
         } else {
